@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(gouge VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default; the sanitizer build is -DGOUGE_SANITIZE=ON (ASan + UBSan).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(GOUGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GOUGE_WERROR "Treat warnings as errors" ON)
+option(GOUGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Every dependency comes from Debian; a missing one names its package.
+macro(gouge_require pkg debian)
+    find_package(${pkg} ${ARGN} QUIET)
+    if(NOT ${pkg}_FOUND)
+        message(FATAL_ERROR "gouge needs ${pkg}: install the Debian package '${debian}' "
+                            "(or run scripts/setup as root)")
+    endif()
+endmacro()
+
+gouge_require(Eigen3 libeigen3-dev NO_MODULE)
+gouge_require(HDF5 libhdf5-dev COMPONENTS C)
+gouge_require(MPI libopenmpi-dev COMPONENTS CXX)
+gouge_require(nlohmann_json nlohmann-json3-dev)
+gouge_require(SQLite3 libsqlite3-dev)
+gouge_require(GTest libgtest-dev)
+gouge_require(CLI11 libcli11-dev)
+gouge_require(OpenMP g++)
+
+add_library(gouge_warnings INTERFACE)
+target_compile_options(gouge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(GOUGE_WERROR)
+    target_compile_options(gouge_warnings INTERFACE -Werror)
+endif()
+
+if(GOUGE_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Reproducibility: no fused multiply-add contraction differences between builds.
+add_compile_options(-ffp-contract=off)
+
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GOUGE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GOUGE_GIT_HASH)
+    set(GOUGE_GIT_HASH "unknown")
+endif()
+
+enable_testing()
+add_subdirectory(solver)
+add_subdirectory(tests)
+if(GOUGE_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()

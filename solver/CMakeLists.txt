@@ -1,0 +1,30 @@
+# The solver library: one static library, includes rooted at this folder.
+add_library(gouge_solver STATIC
+    core/particles.cpp
+    neighbor/pair_list.cpp
+    contact/bonds.cpp
+    contact/force_field.cpp
+    integrate/integrator.cpp
+    boundary/boundary_set.cpp
+    observe/observables.cpp
+    engine/simulation.cpp
+    engine/runner.cpp
+    io/json_reader.cpp
+    io/particle_file.cpp
+    io/scene_loader.cpp
+    io/hdf5.cpp
+    io/run_file.cpp
+    io/inspect.cpp
+    scene/lattice_gas.cpp
+)
+target_include_directories(gouge_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gouge_solver
+    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
+    PRIVATE gouge_warnings)
+target_compile_definitions(gouge_solver PUBLIC EIGEN_DONT_PARALLELIZE
+    PRIVATE GOUGE_VERSION="${PROJECT_VERSION}" GOUGE_GIT_HASH="${GOUGE_GIT_HASH}")
+
+add_executable(dem app/dem.cpp)
+target_link_libraries(dem PRIVATE gouge_solver CLI11::CLI11 gouge_warnings)
+set_target_properties(dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,58 @@
+#pragma once
+// A boundary set: particles whose motion is prescribed as a rigid translation of their reference
+// positions, x_p(t) = x0_p + offset(t). Each axis of the offset is fixed, driven (velocity ramp,
+// vibration, or both added), or held by a normal-load servo.
+//
+// The servo is massless and quasi-static (like ESyS-Particle's applyForceToWall): each step it
+// moves the set along its axis at a speed proportional to the load error,
+//   v = push * gain * (load + push * F),  |v| <= max_speed,
+// where F is the force the rest of the system exerts on the set along the axis and `push` (+1 or
+// -1) the direction in which the external load acts. At rest F * push = -load: the set carries
+// exactly the load.
+
+#include "boundary/drive.hpp"
+#include "core/particles.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gouge {
+
+struct Servo {
+    double load = 0.0;       // external force magnitude (model units)
+    double push = -1.0;      // direction of the load along the axis
+    double gain = 0.0;       // speed per unit force error
+    double max_speed = 0.0;  // cap on the servo speed
+    // state
+    double offset = 0.0;
+    double speed = 0.0;
+};
+
+struct AxisMotion {
+    std::optional<VelocityRamp> ramp;
+    std::optional<Vibration> vibration;
+    std::optional<Servo> servo;
+};
+
+struct BoundarySet {
+    std::string name;
+    std::vector<Index> members;  // ascending array positions
+    Mat3X x0;                    // reference positions of the members
+    AxisMotion axis[3];
+
+    Vec3 offset(double t) const;
+    Vec3 velocity(double t) const;
+    // Sum of the forces on the members (the force the rest of the system exerts on the set).
+    Vec3 total_force(const Particles& p) const;
+    Vec3 mean_position(const Particles& p) const;
+};
+
+// Makes the members prescribed (inv_mass = inv_inertia = 0) and records their reference positions.
+void attach(BoundarySet& set, Particles& p);
+// Places the members at time t and gives them the drive's velocity; zero angular velocity.
+void place(const BoundarySet& set, Particles& p, double t);
+// Advances the servos of the set by one step from the current forces.
+void update_servos(BoundarySet& set, const Particles& p, double dt);
+
+}  // namespace gouge

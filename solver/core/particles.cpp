@@ -1,0 +1,16 @@
+#include "core/particles.hpp"
+
+#include <numbers>
+
+namespace gouge {
+
+void set_mass_from_density(Particles& p, double density) {
+    for (Index i = 0; i < p.size(); ++i) {
+        const double r = p.radius[i];
+        p.mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        p.inv_mass[i] = 1.0 / p.mass[i];
+        p.inv_inertia[i] = p.rotates(i) ? 1.0 / p.inertia(i) : 0.0;
+    }
+}
+
+}  // namespace gouge

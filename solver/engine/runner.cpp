@@ -1,0 +1,79 @@
+#include "engine/runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <set>
+
+namespace gouge {
+
+std::string checkpoint_path(const std::string& prefix, std::int64_t step) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "_%012lld.h5", static_cast<long long>(step));
+    return prefix + buf;
+}
+
+RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Provenance& prov,
+                       const RunRequest& req) {
+    using clock = std::chrono::steady_clock;
+    RunSummary summary;
+    const std::int64_t first = sim.step, last = sim.step + req.steps;
+
+    // Steps at which to write a checkpoint, in order.
+    std::set<std::int64_t> stops;
+    for (double t : req.checkpoint_at) {
+        const auto s = static_cast<std::int64_t>(std::llround(t / sim.dt));
+        if (s > first && s <= last) stops.insert(s);
+    }
+    if (req.checkpoint_every > 0) {
+        const auto every =
+            std::max<std::int64_t>(1, std::llround(req.checkpoint_every / sim.dt));
+        for (std::int64_t s = (first / every + 1) * every; s <= last; s += every) stops.insert(s);
+    }
+    stops.insert(last);
+
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    const auto start = clock::now();
+    auto last_report = start;
+    auto progress = [&](const Simulation& s) {
+        if (req.progress_seconds <= 0) return;
+        const auto now = clock::now();
+        if (std::chrono::duration<double>(now - last_report).count() < req.progress_seconds)
+            return;
+        last_report = now;
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const double done = static_cast<double>(s.step - first);
+        const double rate = done / std::max(elapsed, 1e-9);
+        const double eta = static_cast<double>(last - s.step) / std::max(rate, 1e-9);
+        const double mu = s.series.rows() ? s.series.columns[2].back() : NAN;
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "[info] %s step=%lld t=%.6g mu=%.4f %.0f steps/s %.3g particle-steps/s "
+                      "%.0f%% eta=%.0fs",
+                      req.label.c_str(), static_cast<long long>(s.step), s.time(), mu, rate,
+                      rate * s.p.size(), 100.0 * done / std::max<double>(1, req.steps), eta);
+        std::cerr << line << (tty ? "\r" : "\n") << std::flush;
+    };
+
+    for (std::int64_t stop : stops) {
+        sim.advance(stop - sim.step, progress);
+        if (stop == last) break;
+        const std::string path = checkpoint_path(req.checkpoint_prefix, stop);
+        write_run_file(path, sim, scene, prov);
+        summary.checkpoints.push_back(path);
+        if (req.on_checkpoint) req.on_checkpoint(path, stop);
+    }
+    if (tty && req.progress_seconds > 0) std::cerr << "\n";
+    summary.steps = req.steps;
+    summary.seconds = std::chrono::duration<double>(clock::now() - start).count();
+    summary.particle_steps_per_second =
+        static_cast<double>(req.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
+    if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
+    return summary;
+}
+
+}  // namespace gouge

@@ -1,0 +1,130 @@
+#include "engine/simulation.hpp"
+
+#include "core/errors.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace gouge {
+
+StabilityEstimate Simulation::stability() const {
+    StabilityEstimate est;
+    est.critical_dt = std::numeric_limits<double>::infinity();
+    const double rmax = p.size() > 0 ? p.radius.maxCoeff() : 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+        const double k = ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds);
+        if (k <= 0.0) continue;
+        const double t = std::sqrt(p.mass[i] / k);
+        if (t < est.critical_dt) est = {t, p.id[i], p.mass[i], k};
+    }
+    return est;
+}
+
+int Simulation::set_index(const std::string& name) const {
+    for (size_t s = 0; s < sets.size(); ++s)
+        if (sets[s].name == name) return static_cast<int>(s);
+    return -1;
+}
+
+void Simulation::prepare(const Mat3X* x_at_build) {
+    const double t = time();
+    for (const BoundarySet& s : sets) place(s, p, t);
+    exclusions = bonds.exclusions(p.size());
+    PairList fresh;
+    build_pair_list(p, x_at_build ? *x_at_build : p.x, box, skin, exclusions, pairs, fresh);
+    pairs = std::move(fresh);
+    if (integrator == Integrator::velocity_verlet && !forces_current) {
+        // Fresh start: the initial forces, with dt = 0 so that no shear spring advances.
+        compute_forces(p, ff, bonds, pairs, 0.0, ws);
+        forces_current = true;
+        if (step % sample_every == 0) sample();
+    }
+}
+
+bool Simulation::dense(double t) const {
+    for (const auto& [a, b] : dense_windows)
+        if (t >= a && t <= b) return true;
+    return false;
+}
+
+void Simulation::sample() {
+    series.append(sample_observables(time(), step, p, pairs, ws, sets, observe));
+}
+
+void Simulation::check_and_maybe_rebuild() {
+    // One pass: finiteness, speed limit (blow-up) and displacement since the build.
+    const Index n = p.size();
+    const double rmin = n > 0 ? p.radius.minCoeff() : 1.0;
+    const double speed_limit = 0.05 * rmin / dt;  // 5% of the smallest radius per step
+    const double limit2 = 0.25 * pairs.skin * pairs.skin;
+    Index bad = -1;
+    bool rebuild = false;
+#pragma omp parallel for schedule(static) reduction(max : bad) reduction(|| : rebuild)
+    for (Index i = 0; i < n; ++i) {
+        const double v2 = p.v.col(i).squaredNorm();
+        const double w2 = p.w.col(i).squaredNorm() * p.radius[i] * p.radius[i];
+        const double d2 = (p.x.col(i) - pairs.x_at_build.col(i)).squaredNorm();
+        const bool finite = std::isfinite(v2) && std::isfinite(w2) && std::isfinite(d2);
+        if (!finite || v2 > speed_limit * speed_limit || w2 > speed_limit * speed_limit)
+            bad = std::max(bad, i);
+        if (d2 > limit2) rebuild = true;
+    }
+    if (bad >= 0) {
+        // Report the first offending particle (serial, only on failure).
+        for (Index i = 0; i < n; ++i) {
+            const char* what = nullptr;
+            double value = 0.0;
+            if (!p.x.col(i).allFinite()) what = "position", value = p.x.col(i).norm();
+            else if (!p.v.col(i).allFinite()) what = "velocity", value = p.v.col(i).norm();
+            else if (!p.w.col(i).allFinite()) what = "angular velocity", value = p.w.col(i).norm();
+            else if (p.v.col(i).norm() > speed_limit) what = "speed", value = p.v.col(i).norm();
+            else if (p.w.col(i).norm() * p.radius[i] > speed_limit)
+                what = "surface speed (w r)", value = p.w.col(i).norm() * p.radius[i];
+            if (!what) continue;
+            std::ostringstream msg;
+            msg << "blow-up at step " << step << " (t = " << time() << "): particle id " << p.id[i]
+                << " " << what << " = " << value << " (limit " << speed_limit
+                << ": 5% of the smallest radius per step); dt = " << dt
+                << " is too large for the contact stiffness, or the scene is unstable";
+            throw NumericalError(msg.str());
+        }
+    }
+    if (rebuild) rebuild_pairs();
+}
+
+void Simulation::rebuild_pairs() {
+    PairList fresh;
+    build_pair_list(p, p.x, box, skin, exclusions, pairs, fresh);
+    pairs = std::move(fresh);
+}
+
+void Simulation::advance(std::int64_t steps,
+                         const std::function<void(const Simulation&)>& progress) {
+    // Samples are taken where forces and positions belong to the same instant: for symplectic
+    // Euler right after the force evaluation of step n (velocities are then v(t_n - dt/2)); for
+    // velocity Verlet at the end of the step.
+    for (std::int64_t s = 0; s < steps; ++s) {
+        if (integrator == Integrator::velocity_verlet) {
+            integrate_before_force(integrator, p, dt);
+            ++step;
+            for (const BoundarySet& b : sets) place(b, p, time());
+            check_and_maybe_rebuild();
+            compute_forces(p, ff, bonds, pairs, dt, ws);
+            for (BoundarySet& b : sets) update_servos(b, p, dt);
+            integrate_after_force(integrator, p, dt);
+            if (step % sample_every == 0 || dense(time())) sample();
+        } else {
+            compute_forces(p, ff, bonds, pairs, dt, ws);
+            if (step % sample_every == 0 || dense(time())) sample();
+            for (BoundarySet& b : sets) update_servos(b, p, dt);
+            integrate_after_force(integrator, p, dt);
+            ++step;
+            for (const BoundarySet& b : sets) place(b, p, time());
+            check_and_maybe_rebuild();
+        }
+        if (progress && step % 1000 == 0) progress(*this);
+    }
+}
+
+}  // namespace gouge

@@ -1,0 +1,69 @@
+#pragma once
+// One simulated system and its step loop: forces, integration, prescribed boundaries, pair-list
+// upkeep, blow-up detection and sampling. Time is step * dt, never accumulated.
+
+#include "boundary/boundary_set.hpp"
+#include "contact/bonds.hpp"
+#include "contact/force_field.hpp"
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "integrate/integrator.hpp"
+#include "neighbor/pair_list.hpp"
+#include "observe/observables.hpp"
+#include "observe/series.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gouge {
+
+struct StabilityEstimate {
+    double critical_dt = 0.0;  // min over particles of sqrt(m / k_max)
+    Id particle = -1;          // where it is reached
+    double mass = 0.0, stiffness = 0.0;
+};
+
+class Simulation {
+public:
+    Particles p;
+    Box box;
+    ForceField ff;
+    Bonds bonds;
+    PairList pairs;
+    ForceWorkspace ws;
+    std::vector<BoundarySet> sets;
+    ObservableConfig observe;
+    Series series{observable_names()};
+
+    Integrator integrator = Integrator::symplectic_euler;
+    double dt = 1.5e-5;
+    double skin = 0.1;
+    std::int64_t step = 0;
+    std::int64_t sample_every = 100;
+    std::vector<std::pair<double, double>> dense_windows;  // sample every step inside these
+    bool forces_current = false;  // p.f holds the forces of the current state (velocity Verlet)
+
+    double time() const { return static_cast<double>(step) * dt; }
+
+    StabilityEstimate stability() const;
+    // Builds the pair list (from `x_at_build` if given, for an exact restart), places the boundary
+    // sets and, for velocity Verlet on a fresh start, evaluates the initial forces.
+    void prepare(const Mat3X* x_at_build = nullptr);
+    // Advances `steps` steps. Throws NumericalError on blow-up (the state is then not valid).
+    void advance(std::int64_t steps,
+                 const std::function<void(const Simulation&)>& progress = nullptr);
+    int set_index(const std::string& name) const;
+    // Rebuilds the pair list now (keeping the contact history); normally automatic.
+    void rebuild_pairs();
+
+private:
+    PairExclusions exclusions;  // bonded pairs, computed once in prepare()
+    void sample();
+    bool dense(double t) const;
+    void check_and_maybe_rebuild();
+};
+
+}  // namespace gouge

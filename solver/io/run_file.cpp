@@ -1,0 +1,376 @@
+#include "io/run_file.hpp"
+
+#include "core/errors.hpp"
+#include "io/hdf5.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <unordered_map>
+
+#ifndef GOUGE_VERSION
+#define GOUGE_VERSION "unknown"
+#endif
+#ifndef GOUGE_GIT_HASH
+#define GOUGE_GIT_HASH "unknown"
+#endif
+
+namespace gouge {
+
+using nlohmann::json;
+
+std::string canonical_hash(const json& doc) {
+    const std::string s = doc.dump();  // nlohmann's object keys are sorted: canonical
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : s) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+Provenance current_provenance(const json& scene, std::string run_id) {
+    return {GOUGE_VERSION, GOUGE_GIT_HASH, canonical_hash(scene), std::move(run_id)};
+}
+
+namespace {
+
+// Motion of one axis as 17 doubles: ramp (flag, v0, t_start, ramp_time), vibration (flag, A, f0,
+// tau, duration, t_prime), servo (flag, load, push, gain, max_speed, offset, speed).
+constexpr size_t motion_width = 17;
+
+void pack_motion(const AxisMotion& m, double* o) {
+    o[0] = m.ramp ? 1 : 0;
+    if (m.ramp) o[1] = m.ramp->v0, o[2] = m.ramp->t_start, o[3] = m.ramp->ramp_time;
+    o[4] = m.vibration ? 1 : 0;
+    if (m.vibration) {
+        o[5] = m.vibration->amplitude, o[6] = m.vibration->frequency, o[7] = m.vibration->tau;
+        o[8] = m.vibration->duration, o[9] = m.vibration->t_prime;
+    }
+    o[10] = m.servo ? 1 : 0;
+    if (m.servo) {
+        o[11] = m.servo->load, o[12] = m.servo->push, o[13] = m.servo->gain;
+        o[14] = m.servo->max_speed, o[15] = m.servo->offset, o[16] = m.servo->speed;
+    }
+}
+
+AxisMotion unpack_motion(const double* o) {
+    AxisMotion m;
+    if (o[0] != 0) m.ramp = VelocityRamp{o[1], o[2], o[3]};
+    if (o[4] != 0) m.vibration = Vibration{o[5], o[6], o[7], o[8], o[9]};
+    if (o[10] != 0) m.servo = Servo{o[11], o[12], o[13], o[14], o[15], o[16]};
+    return m;
+}
+
+void scalar(const h5::File& f, const std::string& path, double v) { h5::write(f, path, &v, 1); }
+double scalar(const h5::File& f, const std::string& path) {
+    const auto v = h5::read_double(f, path);
+    if (v.size() != 1) throw CorruptFileError(f.path() + ": " + path + " must hold one value");
+    return v[0];
+}
+
+void fsync_path(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw IoError(path + ": cannot reopen to sync");
+    const int rc = ::fsync(fd);
+    ::close(fd);
+    if (rc != 0) throw IoError(path + ": fsync failed");
+}
+
+}  // namespace
+
+void write_run_file(const std::string& path, const Simulation& sim, const json& scene,
+                    const Provenance& prov) {
+    const std::string tmp = path + ".tmp";
+    {
+        h5::File f = h5::File::create(tmp);
+        const Particles& p = sim.p;
+        const size_t n = static_cast<size_t>(p.size());
+        h5::attr(f, "/", "format", std::string("gouge-run"));
+        h5::attr(f, "/", "format_version", run_file_format_version);
+        h5::attr(f, "/", "gouge_version", prov.gouge_version);
+        h5::attr(f, "/", "git_hash", prov.git_hash);
+        h5::attr(f, "/", "scene_hash", prov.scene_hash);
+        h5::attr(f, "/", "run_id", prov.run_id);
+        h5::attr(f, "/", "time", sim.time());
+        h5::attr(f, "/", "step", static_cast<std::int64_t>(sim.step));
+        h5::attr(f, "/", "particles", static_cast<std::int64_t>(n));
+        h5::attr(f, "/", "created", static_cast<std::int64_t>(std::time(nullptr)));
+        h5::write_string(f, "/scene", scene.dump(1));
+
+        h5::make_group(f, "/run");
+        scalar(f, "/run/step", static_cast<double>(sim.step));
+        scalar(f, "/run/dt", sim.dt);
+        scalar(f, "/run/integrator", sim.integrator == Integrator::velocity_verlet ? 1 : 0);
+        scalar(f, "/run/sample_every", static_cast<double>(sim.sample_every));
+        scalar(f, "/run/skin", sim.skin);
+        scalar(f, "/run/forces_current", sim.forces_current ? 1 : 0);
+        scalar(f, "/run/periodic_x", sim.box.periodic_x ? 1 : 0);
+        scalar(f, "/run/lx", sim.box.lx);
+        scalar(f, "/run/stress_set", sim.observe.stress_set);
+        scalar(f, "/run/bottom_set", sim.observe.bottom_set);
+        scalar(f, "/run/area", sim.observe.area);
+        std::vector<double> windows;
+        for (const auto& [a, b] : sim.dense_windows) windows.push_back(a), windows.push_back(b);
+        h5::write(f, "/run/dense_windows", windows.data(), sim.dense_windows.size(), 2);
+
+        h5::make_group(f, "/state");
+        h5::write(f, "/state/id", p.id.data(), n);
+        std::vector<std::int32_t> groups(n);
+        for (size_t i = 0; i < n; ++i) groups[i] = group_code(p.group[i]);
+        h5::write(f, "/state/group", groups.data(), n);
+        h5::write(f, "/state/radius", p.radius.data(), n);
+        h5::write(f, "/state/mass", p.mass.data(), n);
+        h5::write(f, "/state/inv_mass", p.inv_mass.data(), n);
+        h5::write(f, "/state/inv_inertia", p.inv_inertia.data(), n);
+        h5::write(f, "/state/position", p.x.data(), n, 3);
+        h5::write(f, "/state/velocity", p.v.data(), n, 3);
+        h5::write(f, "/state/angular_velocity", p.w.data(), n, 3);
+        h5::write(f, "/state/force", p.f.data(), n, 3);
+        h5::write(f, "/state/torque", p.torque.data(), n, 3);
+
+        const ForceField& ff = sim.ff;
+        h5::make_group(f, "/forcefield");
+        std::vector<double> mat;
+        json names = json::array();
+        for (size_t k = 0; k < ff.material.size(); ++k) {
+            const auto& m = ff.material[k];
+            mat.insert(mat.end(), {m.kn, m.ks, m.mu_static, m.mu_dynamic});
+            names.push_back(ff.law_name[k]);
+        }
+        h5::write(f, "/forcefield/materials", mat.data(), ff.material.size(), 4);
+        h5::write_string(f, "/forcefield/law_names", names.dump());
+        std::vector<double> walls;
+        for (const auto& w : ff.walls) walls.insert(walls.end(), {double(w.axis), w.position, w.side, w.k});
+        h5::write(f, "/forcefield/walls", walls.data(), ff.walls.size(), 4);
+        scalar(f, "/forcefield/scaling", ff.scaling == StiffnessScaling::radius ? 1 : 0);
+        scalar(f, "/forcefield/damping", ff.damping);
+
+        const Bonds& b = sim.bonds;
+        h5::make_group(f, "/bonds");
+        std::vector<Id> bi(b.size()), bj(b.size());
+        for (Index k = 0; k < b.size(); ++k) bi[k] = p.id[b.i[k]], bj[k] = p.id[b.j[k]];
+        h5::write(f, "/bonds/i", bi.data(), bi.size());
+        h5::write(f, "/bonds/j", bj.data(), bj.size());
+        h5::write(f, "/bonds/r0", b.r0.data(), b.r0.size());
+        h5::write(f, "/bonds/shift_x", b.shift_x.data(), b.shift_x.size());
+        scalar(f, "/bonds/kr", b.law.kr);
+
+        const PairList& pl = sim.pairs;
+        h5::make_group(f, "/pairs");
+        h5::write(f, "/pairs/x_at_build", pl.x_at_build.data(), static_cast<size_t>(pl.x_at_build.cols()), 3);
+        std::vector<Id> owner, partner;
+        std::vector<double> spring;
+        std::vector<std::uint8_t> sliding;
+        for (Index i = 0; i < p.size(); ++i) {
+            for (Index k = pl.owner_begin(i); k < pl.owner_end(i); ++k) {
+                const ShearHistory& h = pl.history[k];
+                if (h.spring.isZero(0.0) && !h.sliding) continue;
+                owner.push_back(p.id[i]);
+                partner.push_back(p.id[pl.partner[k]]);
+                spring.insert(spring.end(), {h.spring[0], h.spring[1], h.spring[2]});
+                sliding.push_back(h.sliding ? 1 : 0);
+            }
+        }
+        h5::write(f, "/pairs/owner", owner.data(), owner.size());
+        h5::write(f, "/pairs/partner", partner.data(), partner.size());
+        h5::write(f, "/pairs/shear_spring", spring.data(), sliding.size(), 3);
+        h5::write(f, "/pairs/sliding", sliding.data(), sliding.size());
+        scalar(f, "/pairs/builds", static_cast<double>(pl.builds));
+
+        h5::make_group(f, "/boundary");
+        json set_names = json::array();
+        for (size_t s = 0; s < sim.sets.size(); ++s) {
+            const BoundarySet& bs = sim.sets[s];
+            set_names.push_back(bs.name);
+            const std::string g = "/boundary/" + std::to_string(s);
+            h5::make_group(f, g);
+            h5::attr(f, g, "name", bs.name);
+            std::vector<Id> ids;
+            for (Index i : bs.members) ids.push_back(p.id[i]);
+            h5::write(f, g + "/members", ids.data(), ids.size());
+            h5::write(f, g + "/x0", bs.x0.data(), ids.size(), 3);
+            double motion[3 * motion_width] = {};
+            for (int a = 0; a < 3; ++a) pack_motion(bs.axis[a], motion + a * motion_width);
+            h5::write(f, g + "/motion", motion, 3, motion_width);
+        }
+        h5::write_string(f, "/boundary/names", set_names.dump());
+
+        h5::make_group(f, "/series");
+        for (size_t c = 0; c < sim.series.names.size(); ++c)
+            h5::write(f, "/series/" + sim.series.names[c], sim.series.columns[c].data(),
+                      sim.series.columns[c].size());
+        h5::attr(f, "/", "complete", static_cast<std::int64_t>(1));
+        f.flush();
+        f.close();
+    }
+    fsync_path(tmp);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw IoError(path + ": cannot rename " + tmp + " into place");
+}
+
+RestoredRun read_run_file(const std::string& path) {
+    h5::File f = h5::File::open_read(path);
+    if (!h5::has_attr(f, "/", "format") || h5::attr_string(f, "/", "format") != "gouge-run")
+        throw CorruptFileError(path + ": not a gouge run file or checkpoint (no format tag)");
+    const std::int64_t version = h5::attr_int64(f, "/", "format_version");
+    if (version != run_file_format_version)
+        throw CorruptFileError(path + ": file format version " + std::to_string(version) +
+                               " is not supported (this gouge reads version " +
+                               std::to_string(run_file_format_version) +
+                               (version > run_file_format_version ? "; written by a newer gouge)"
+                                                                  : ")"));
+    if (!h5::has_attr(f, "/", "complete"))
+        throw CorruptFileError(path + ": the file was not completely written");
+
+    RestoredRun out;
+    out.provenance = {h5::attr_string(f, "/", "gouge_version"), h5::attr_string(f, "/", "git_hash"),
+                      h5::attr_string(f, "/", "scene_hash"), h5::attr_string(f, "/", "run_id")};
+    try {
+        out.scene = json::parse(h5::read_string(f, "/scene"));
+    } catch (const json::parse_error&) {
+        throw CorruptFileError(path + ": /scene is not valid JSON");
+    }
+    Simulation& sim = out.sim;
+    sim.step = static_cast<std::int64_t>(scalar(f, "/run/step"));
+    sim.dt = scalar(f, "/run/dt");
+    sim.integrator = scalar(f, "/run/integrator") != 0 ? Integrator::velocity_verlet
+                                                      : Integrator::symplectic_euler;
+    sim.sample_every = static_cast<std::int64_t>(scalar(f, "/run/sample_every"));
+    sim.skin = scalar(f, "/run/skin");
+    sim.forces_current = scalar(f, "/run/forces_current") != 0;
+    sim.box.periodic_x = scalar(f, "/run/periodic_x") != 0;
+    sim.box.lx = scalar(f, "/run/lx");
+    sim.observe.stress_set = static_cast<int>(scalar(f, "/run/stress_set"));
+    sim.observe.bottom_set = static_cast<int>(scalar(f, "/run/bottom_set"));
+    sim.observe.area = scalar(f, "/run/area");
+    const auto windows = h5::read_double(f, "/run/dense_windows");
+    for (size_t k = 0; k + 1 < windows.size(); k += 2)
+        sim.dense_windows.emplace_back(windows[k], windows[k + 1]);
+
+    Particles& p = sim.p;
+    const auto ids = h5::read_int64(f, "/state/id");
+    const Index n = static_cast<Index>(ids.size());
+    p.resize(n);
+    p.id = ids;
+    const auto groups = h5::read_int32(f, "/state/group");
+    auto need = [&](size_t got, size_t want, const char* what) {
+        if (got != want)
+            throw CorruptFileError(path + ": " + what + " has " + std::to_string(got) +
+                                   " values, expected " + std::to_string(want));
+    };
+    need(groups.size(), n, "/state/group");
+    std::unordered_map<Id, Index> index_of;
+    for (Index i = 0; i < n; ++i) {
+        const auto g = group_from_code(groups[i]);
+        if (!g) throw CorruptFileError(path + ": /state/group holds an unknown group code");
+        p.group[i] = *g;
+        index_of[p.id[i]] = i;
+    }
+    auto vec = [&](const char* name, VecX& dst) {
+        const auto v = h5::read_double(f, name);
+        need(v.size(), n, name);
+        dst = Eigen::Map<const VecX>(v.data(), n);
+    };
+    auto mat = [&](const char* name, Mat3X& dst, Index cols) {
+        const auto v = h5::read_double(f, name);
+        need(v.size(), 3 * static_cast<size_t>(cols), name);
+        dst = Eigen::Map<const Mat3X>(v.data(), 3, cols);
+    };
+    vec("/state/radius", p.radius);
+    vec("/state/mass", p.mass);
+    vec("/state/inv_mass", p.inv_mass);
+    vec("/state/inv_inertia", p.inv_inertia);
+    mat("/state/position", p.x, n);
+    mat("/state/velocity", p.v, n);
+    mat("/state/angular_velocity", p.w, n);
+    mat("/state/force", p.f, n);
+    mat("/state/torque", p.torque, n);
+    auto index = [&](Id id) {
+        const auto it = index_of.find(id);
+        if (it == index_of.end())
+            throw CorruptFileError(path + ": refers to particle id " + std::to_string(id) +
+                                   " which is not in /state");
+        return it->second;
+    };
+
+    ForceField& ff = sim.ff;
+    const auto materials = h5::read_double(f, "/forcefield/materials");
+    need(materials.size(), 4 * ff.material.size(), "/forcefield/materials");
+    const json names = json::parse(h5::read_string(f, "/forcefield/law_names"), nullptr, false);
+    for (size_t k = 0; k < ff.material.size(); ++k) {
+        ff.material[k] = {materials[4 * k], materials[4 * k + 1], materials[4 * k + 2],
+                          materials[4 * k + 3]};
+        if (names.is_array() && k < names.size() && names[k].is_string())
+            ff.law_name[k] = names[k].get<std::string>();
+    }
+    const auto walls = h5::read_double(f, "/forcefield/walls");
+    for (size_t k = 0; k + 3 < walls.size(); k += 4)
+        ff.walls.push_back({static_cast<std::uint8_t>(walls[k]), walls[k + 1], walls[k + 2],
+                            walls[k + 3]});
+    ff.scaling = scalar(f, "/forcefield/scaling") != 0 ? StiffnessScaling::radius
+                                                       : StiffnessScaling::none;
+    ff.damping = scalar(f, "/forcefield/damping");
+
+    const auto bi = h5::read_int64(f, "/bonds/i"), bj = h5::read_int64(f, "/bonds/j");
+    const auto r0 = h5::read_double(f, "/bonds/r0"), shift = h5::read_double(f, "/bonds/shift_x");
+    need(bj.size(), bi.size(), "/bonds/j");
+    need(r0.size(), bi.size(), "/bonds/r0");
+    need(shift.size(), bi.size(), "/bonds/shift_x");
+    sim.bonds.law.kr = scalar(f, "/bonds/kr");
+    for (size_t k = 0; k < bi.size(); ++k) sim.bonds.add(index(bi[k]), index(bj[k]), r0[k], shift[k]);
+    sim.bonds.index(n);
+
+    const json set_names = json::parse(h5::read_string(f, "/boundary/names"), nullptr, false);
+    if (!set_names.is_array()) throw CorruptFileError(path + ": /boundary/names is not a list");
+    for (size_t s = 0; s < set_names.size(); ++s) {
+        const std::string g = "/boundary/" + std::to_string(s);
+        BoundarySet bs;
+        bs.name = set_names[s].get<std::string>();
+        for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
+        mat((g + "/x0").c_str(), bs.x0, static_cast<Index>(bs.members.size()));
+        const auto motion = h5::read_double(f, g + "/motion");
+        need(motion.size(), 3 * motion_width, (g + "/motion").c_str());
+        for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * motion_width);
+        sim.sets.push_back(std::move(bs));
+    }
+
+    for (size_t c = 0; c < sim.series.names.size(); ++c)
+        sim.series.columns[c] = h5::read_double(f, "/series/" + sim.series.names[c]);
+    for (const auto& col : sim.series.columns)
+        need(col.size(), sim.series.rows(), "a /series column");
+
+    // The pair list: rebuilt from the positions of its last build, then its history restored.
+    Mat3X x_at_build;
+    mat("/pairs/x_at_build", x_at_build, n);
+    const auto owner = h5::read_int64(f, "/pairs/owner"), partner = h5::read_int64(f, "/pairs/partner");
+    const auto spring = h5::read_double(f, "/pairs/shear_spring");
+    const auto sliding = h5::read_uint8(f, "/pairs/sliding");
+    need(partner.size(), owner.size(), "/pairs/partner");
+    need(spring.size(), 3 * owner.size(), "/pairs/shear_spring");
+    need(sliding.size(), owner.size(), "/pairs/sliding");
+    const double builds = scalar(f, "/pairs/builds");
+    sim.prepare(&x_at_build);
+    sim.pairs.builds = static_cast<std::int64_t>(builds);
+    for (size_t k = 0; k < owner.size(); ++k) {
+        const Index i = index(owner[k]), j = index(partner[k]);
+        const auto b = sim.pairs.partner.begin() + sim.pairs.owner_begin(i);
+        const auto e = sim.pairs.partner.begin() + sim.pairs.owner_end(i);
+        const auto it = std::lower_bound(b, e, j);
+        if (it == e || *it != j)
+            throw CorruptFileError(path + ": contact history for pair (" +
+                                   std::to_string(owner[k]) + ", " + std::to_string(partner[k]) +
+                                   ") has no pair in the restored list");
+        ShearHistory& h = sim.pairs.history[it - sim.pairs.partner.begin()];
+        h.spring = Vec3(spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]);
+        h.sliding = sliding[k] != 0;
+    }
+    return out;
+}
+
+}  // namespace gouge

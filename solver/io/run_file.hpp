@@ -1,0 +1,45 @@
+#pragma once
+// Run files and checkpoints: one HDF5 layout for both (docs/file-format.md). A run file written
+// with --out is a valid checkpoint of its last step.
+//
+// Everything the next step depends on is stored in binary: particle state (with forces, for
+// velocity Verlet), bonds, contact history keyed by the particle ids, the positions of the last
+// pair-list build (so the restored list is the very same list), boundary sets with drive and servo
+// state, run control, and the series so far. Every dataset carries a checksum; the file carries
+// a format version. It is written to a temporary name, fsynced, then renamed into place.
+
+#include "engine/simulation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace gouge {
+
+inline constexpr std::int64_t run_file_format_version = 1;
+
+struct Provenance {
+    std::string gouge_version;
+    std::string git_hash;
+    std::string scene_hash;  // hash of the canonical scene JSON
+    std::string run_id;      // free text from the caller (campaign run id)
+};
+
+Provenance current_provenance(const nlohmann::json& scene, std::string run_id = "");
+
+// Hex FNV-1a 64 of the canonical (sorted-key, compact) dump of a JSON document.
+std::string canonical_hash(const nlohmann::json& doc);
+
+void write_run_file(const std::string& path, const Simulation& sim, const nlohmann::json& scene,
+                    const Provenance& prov);
+
+struct RestoredRun {
+    Simulation sim;
+    nlohmann::json scene;
+    Provenance provenance;
+};
+
+// Throws CorruptFileError (a missing/truncated/corrupt file, an unknown version) naming the file.
+RestoredRun read_run_file(const std::string& path);
+
+}  // namespace gouge

@@ -1,0 +1,31 @@
+#pragma once
+// Scene JSON -> a ready Simulation. The keys are documented in docs/scene.md; every problem is
+// reported together, naming the file, the JSON path and what was expected.
+
+#include "engine/simulation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace gouge {
+
+struct LoadedScene {
+    Simulation sim;
+    nlohmann::json scene;       // the scene as given (particles inlined), kept in run files
+    std::int64_t steps = 0;     // steps the scene asks for (run.steps or run.until)
+    double dt_safety = 0.5;     // refuse dt > dt_safety * critical dt unless forced
+};
+
+// Reads the scene file. Particle files are resolved relative to the scene file's folder.
+LoadedScene load_scene(const std::string& path);
+// Same, from a parsed document (`origin` names it in messages; `folder` resolves relative paths).
+LoadedScene load_scene(const nlohmann::json& doc, const std::string& origin,
+                       const std::string& folder);
+
+// Refuses a dt above the safety fraction of the critical step (ConfigError naming the particle).
+void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin);
+
+}  // namespace gouge

@@ -1,0 +1,106 @@
+#include "observe/observables.hpp"
+
+#include <limits>
+#include <numbers>
+
+namespace gouge {
+
+std::vector<std::string> observable_names() {
+    return {"time",           "step",         "mu",        "shear_stress",  "normal_stress",
+            "kinetic_energy", "slip_stick_ratio", "slipping", "sticking",  "contacts",
+            "thickness",      "drive_x",      "drive_y"};
+}
+
+double gouge_kinetic_energy(const Particles& p) {
+    double k = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.group[i].kind != Kind::gouge) continue;
+        k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
+             0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
+    }
+    return k;
+}
+
+double free_kinetic_energy(const Particles& p) {
+    double k = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.inv_mass[i] == 0.0) continue;
+        k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
+             0.5 * p.inertia(i) * p.w.col(i).squaredNorm() * (p.inv_inertia[i] > 0 ? 1 : 0);
+    }
+    return k;
+}
+
+double elastic_energy(const Particles& p, const ForceField& ff, const Bonds& bonds,
+                      const PairList& pairs) {
+    const bool radius = ff.scaling == StiffnessScaling::radius;
+    double e = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+        for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
+            const Index j = pairs.partner[k];
+            Vec3 d = p.x.col(j) - p.x.col(i);
+            d[0] += pairs.shift_x[k];
+            const double sum = p.radius[i] + p.radius[j];
+            const double delta = sum - d.norm();
+            if (delta <= 0) continue;
+            const double kn = ff.material[pairs.material[k]].kn * (radius ? sum / 4.0 : 1.0);
+            e += 0.5 * kn * delta * delta;
+        }
+        for (const ElasticWall& w : ff.walls) {
+            const double overlap = p.radius[i] - w.side * (p.x(w.axis, i) - w.position);
+            if (overlap > 0)
+                e += 0.5 * w.k * (radius ? std::numbers::pi * p.radius[i] : 1.0) * overlap * overlap;
+        }
+    }
+    for (Index b = 0; b < bonds.size(); ++b) {
+        Vec3 d = p.x.col(bonds.j[b]) - p.x.col(bonds.i[b]);
+        d[0] += bonds.shift_x[b];
+        const double s = d.norm() - bonds.r0[b];
+        const double scale = radius ? (p.radius[bonds.i[b]] + p.radius[bonds.j[b]]) / 4.0 : 1.0;
+        e += 0.5 * bonds.law.kr * scale * s * s;
+    }
+    return e;
+}
+
+std::vector<double> sample_observables(double t, std::int64_t step, const Particles& p,
+                                       const PairList& pairs, const ForceWorkspace& ws,
+                                       const std::vector<BoundarySet>& sets,
+                                       const ObservableConfig& cfg) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    double tau = nan, sigma = nan, mu = nan, thickness = nan, drive_x = nan, drive_y = nan;
+    if (cfg.stress_set >= 0) {
+        const BoundarySet& top = sets[cfg.stress_set];
+        const Vec3 f = top.total_force(p);
+        tau = -f[0] / cfg.area;
+        sigma = f[1] / cfg.area;
+        mu = sigma != 0.0 ? tau / sigma : nan;
+        const Vec3 o = top.offset(t);
+        drive_x = o[0];
+        drive_y = o[1];
+        if (cfg.bottom_set >= 0)
+            thickness = top.mean_position(p)[1] - sets[cfg.bottom_set].mean_position(p)[1];
+    }
+    double slipping = 0, sticking = 0, contacts = 0;
+    const Index n = p.size();
+    if (static_cast<Index>(ws.pair_state.size()) == pairs.pair_count()) {
+        for (Index i = 0; i < n; ++i) {
+            const bool gi = p.group[i].kind == Kind::gouge;
+            for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
+                const PairState s = ws.pair_state[k];
+                if (s == PairState::apart) continue;
+                contacts += 1;
+                if (!gi && p.group[pairs.partner[k]].kind != Kind::gouge) continue;
+                if (s == PairState::slipping)
+                    slipping += 1;
+                else
+                    sticking += 1;
+            }
+        }
+    }
+    const double ratio = sticking > 0 ? slipping / sticking : nan;
+    return {t,         static_cast<double>(step), mu,       tau,      sigma,
+            gouge_kinetic_energy(p), ratio,      slipping, sticking, contacts,
+            thickness, drive_x,                  drive_y};
+}
+
+}  // namespace gouge

@@ -1,0 +1,44 @@
+#pragma once
+// Observables of SPEC §6. They read the state and never change it. Sums run serially in
+// particle order, so a sample is the same at any thread count.
+//
+//   mu              = tau / sigma, from the force the system exerts on the stress set (the
+//                     driving block's outer layer): tau = -F_x / A, sigma = F_y / A, A = Lx * Lz
+//   kinetic_energy  = sum over gouge of m v^2 / 2 + I w^2 / 2
+//   slip_stick_ratio= slipping / sticking contacts among touching pairs with a gouge particle
+//   thickness       = mean Y of the top set minus mean Y of the bottom set
+//   drive_x         = X offset of the top set (driving-block displacement)
+
+#include "boundary/boundary_set.hpp"
+#include "contact/force_field.hpp"
+#include "core/particles.hpp"
+#include "neighbor/pair_list.hpp"
+
+#include <string>
+#include <vector>
+
+namespace gouge {
+
+struct ObservableConfig {
+    int stress_set = -1;  // index of the boundary set whose force gives the stresses; -1: none
+    int bottom_set = -1;  // for the thickness; -1: none
+    double area = 1.0;    // Lx * Lz
+};
+
+std::vector<std::string> observable_names();
+
+// One sample row (same order as observable_names()).
+std::vector<double> sample_observables(double t, std::int64_t step, const Particles& p,
+                                       const PairList& pairs, const ForceWorkspace& ws,
+                                       const std::vector<BoundarySet>& sets,
+                                       const ObservableConfig& cfg);
+
+double gouge_kinetic_energy(const Particles& p);
+// Kinetic energy of every particle that moves freely (inv_mass > 0), translational + rotational.
+double free_kinetic_energy(const Particles& p);
+// Elastic energy stored in touching pairs (normal springs), bonds and walls; shear springs
+// are left out (they are dissipative once sliding). For conservation tests.
+double elastic_energy(const Particles& p, const ForceField& ff, const Bonds& bonds,
+                      const PairList& pairs);
+
+}  // namespace gouge

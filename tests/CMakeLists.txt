@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# One executable per tier; ctest labels by tier (unit, physics, restart, orchestrator, cli).
+function(gouge_test_tier tier)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
+    if(NOT sources)
+        return()
+    endif()
+    add_executable(test_${tier} ${sources})
+    target_include_directories(test_${tier} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${tier} PRIVATE gouge_solver GTest::gtest_main gouge_warnings ${ARGN})
+    target_compile_definitions(test_${tier} PRIVATE
+        GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(test_${tier} PROPERTIES LABELS ${tier} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+gouge_test_tier(unit)
+gouge_test_tier(physics)
+gouge_test_tier(restart)
+gouge_test_tier(cli)
