@@ -2,6 +2,7 @@
 // Small systems built directly in C++ for the analytic and conservation tests.
 
 #include "engine/simulation.hpp"
+#include "scene/lattice_gas.hpp"
 #include "scene/paper_parameters.hpp"
 
 #include <cstring>
@@ -71,9 +72,44 @@ inline Simulation make_sim(Particles p, double dt, bool periodic = false, double
     return s;
 }
 
+// A dense soft packing (radii U[0.35, 0.55] on a unit lattice, about a third of neighbours
+// overlapping, k = 1e5), periodic in X, between Z walls; its top row is driven in X and its
+// bottom row held: a sheared frictional packing with lively contact history.
+Simulation sheared_packing(int nx = 16, int ny = 6, std::uint64_t seed = 7);
+
 inline bool bitwise_equal(const Mat3X& a, const Mat3X& b) {
     if (a.cols() != b.cols()) return false;
     return std::memcmp(a.data(), b.data(), sizeof(double) * 3 * a.cols()) == 0;
+}
+
+inline Simulation sheared_packing(int nx, int ny, std::uint64_t seed) {
+    LatticeGasSpec spec;
+    spec.nx = nx;
+    spec.ny = ny;
+    spec.nz = 4;
+    spec.spacing = 1.0;
+    spec.speed = 0.3;
+    spec.spin = 0.5;
+    spec.seed = seed;
+    Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
+    for (auto& m : s.ff.material) m.kn *= 1e5 / paper::k_contact, m.ks *= 1e5 / paper::k_contact;
+    z_walls(s.ff, 0.56 + 3 + 0.56, 1e5);
+    BoundarySet top, bottom;
+    top.name = "top";
+    bottom.name = "bottom";
+    for (Index i = 0; i < s.p.size(); ++i) {
+        if (s.p.x(1, i) > ny - 1) top.members.push_back(i);
+        if (s.p.x(1, i) < 1) bottom.members.push_back(i);
+    }
+    top.axis[0].ramp = VelocityRamp{0.5, 0.0, 0.01};
+    attach(top, s.p);
+    attach(bottom, s.p);
+    s.sets = {top, bottom};
+    s.observe.stress_set = 0;
+    s.observe.bottom_set = 1;
+    s.observe.area = nx * 4.0;
+    s.sample_every = 10;
+    return s;
 }
 
 }  // namespace gouge::test

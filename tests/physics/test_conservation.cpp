@@ -1,0 +1,124 @@
+// Conservation in many-body systems: Newton's third law and momentum in a periodic frictional
+// gas, energy drift of a frictionless elastic gas per integrator, determinism across threads.
+
+#include "scene/lattice_gas.hpp"
+#include "support/systems.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace gouge;
+using namespace gouge::test;
+
+namespace {
+
+// A dense packing: spheres with radii U[0.35, 0.55] on a lattice of spacing 1, so that about a
+// third of the neighbour pairs overlap, confined by Z and Y walls, periodic in X. The stiffness
+// is soft (1e5) so that the initial overlaps of up to 0.1 drive a lively, persistent contact
+// network: a hard test of the force loop and the history, not of the paper's numbers.
+Simulation dense_packing(int nx, int ny, std::uint64_t seed = 7, double k = 1e5) {
+    LatticeGasSpec spec;
+    spec.nx = nx;
+    spec.ny = ny;
+    spec.nz = 4;
+    spec.spacing = 1.0;
+    spec.origin_z = 0.55;
+    spec.speed = 0.5;
+    spec.spin = 1.0;
+    spec.seed = seed;
+    Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
+    for (auto& m : s.ff.material) m.kn *= k / paper::k_contact, m.ks *= k / paper::k_contact;
+    z_walls(s.ff, 0.55 + 3 + 0.55, k);
+    y_walls(s.ff, 0.0, ny * spec.spacing, k);
+    return s;
+}
+
+TEST(Conservation, NewtonsThirdLawAndMomentumInAPeriodicFrictionalGas) {
+    Simulation s = dense_packing(20, 8);
+    s.prepare();
+    const Vec3 p0 = (s.p.v.array().rowwise() * s.p.mass.transpose().array()).rowwise().sum();
+    long touching_steps = 0;
+    for (int k = 0; k < 5000; ++k) {
+        s.advance(1);
+        double fsum = 0, fabs = 0;
+        for (Index i = 0; i < s.p.size(); ++i) {
+            fsum += s.p.f(0, i);
+            fabs += std::abs(s.p.f(0, i));
+        }
+        if (fabs > 0) ++touching_steps;
+        ASSERT_LE(std::abs(fsum), 1e-9 * fabs + 1e-300) << "step " << k;
+    }
+    EXPECT_EQ(touching_steps, 5000);  // contacts at every step
+    EXPECT_GT(s.series.column("slipping").back(), 10);  // and friction at work
+    const Vec3 p1 = (s.p.v.array().rowwise() * s.p.mass.transpose().array()).rowwise().sum();
+    const double scale = (s.p.v.cwiseAbs().array().rowwise() * s.p.mass.transpose().array()).sum();
+    EXPECT_NEAR(p1[0], p0[0], 1e-11 * scale);  // X: periodic, no wall pushes along X
+}
+
+double total_energy(const Simulation& s) {
+    return free_kinetic_energy(s.p) + elastic_energy(s.p, s.ff, s.bonds, s.pairs);
+}
+
+// Largest relative deviation of E over n steps of a frictionless elastic gas (VV: E(t) at whole
+// steps; symplectic Euler: the kinetic energy of the half-step velocities, so a larger bound).
+double energy_drift(Integrator integ, double dt, int steps) {
+    Simulation s = dense_packing(12, 6, 11);
+    s.dt = dt;
+    for (auto& m : s.ff.material) m.ks = 0, m.mu_static = m.mu_dynamic = 0;
+    s.integrator = integ;
+    s.prepare();
+    const double e0 = total_energy(s);
+    double worst = 0;
+    for (int k = 0; k < steps / 100; ++k) {
+        s.advance(100);
+        worst = std::max(worst, std::abs(total_energy(s) - e0) / e0);
+    }
+    return worst;
+}
+
+TEST(Conservation, EnergyDriftOfAFrictionlessGasIsBoundedPerIntegrator) {
+    // Bounds from docs/accuracy.md (bench/energy_drift charts them against dt).
+    // dt = 1e-4 is 0.075 sqrt(m/k) of the smallest sphere here, the paper's ratio 0.27 / 3.6.
+    const double vv = energy_drift(Integrator::velocity_verlet, 1e-4, 100000);
+    const double se = energy_drift(Integrator::symplectic_euler, 1e-4, 100000);
+    std::cout << "largest |E - E0| / E0 over 1e5 steps at dt = 1e-4: velocity Verlet " << vv
+              << ", symplectic Euler " << se << "\n";
+    EXPECT_LT(vv, 3e-3);
+    EXPECT_LT(se, 1e-2);
+    // Velocity Verlet converges: a quarter of the step, well under a quarter of the error
+    // (second order gives 1/16; contact onsets between steps make it noisy).
+    const double coarse = energy_drift(Integrator::velocity_verlet, 2e-4, 5000);
+    const double fine = energy_drift(Integrator::velocity_verlet, 5e-5, 20000);
+    EXPECT_LT(fine, coarse / 4);
+}
+
+TEST(Determinism, OneThreadAndTwoThreadsGiveTheSameBits) {
+    auto run = [](int threads) {
+        omp_set_num_threads(threads);
+        Simulation s = dense_packing(40, 20, 3);  // 3200 particles
+        s.prepare();
+        s.advance(3000);
+        return s;
+    };
+    const Simulation a = run(1);
+    const Simulation b = run(2);
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_GT(a.pairs.builds, 1);
+    EXPECT_TRUE(bitwise_equal(a.p.x, b.p.x));
+    EXPECT_TRUE(bitwise_equal(a.p.v, b.p.v));
+    EXPECT_TRUE(bitwise_equal(a.p.w, b.p.w));
+    EXPECT_TRUE(bitwise_equal(a.p.f, b.p.f));
+    ASSERT_EQ(a.series.rows(), b.series.rows());
+    for (size_t c = 0; c < a.series.columns.size(); ++c) {
+        for (size_t r = 0; r < a.series.rows(); ++r) {
+            if (!std::isnan(a.series.columns[c][r])) {
+                ASSERT_EQ(a.series.columns[c][r], b.series.columns[c][r]) << a.series.names[c];
+            }
+        }
+    }
+}
+
+}  // namespace

@@ -1,0 +1,108 @@
+// A truncated file, a flipped byte inside a dataset, a missing dataset and a file from a newer
+// version are each refused with their own message.
+
+#include "core/errors.hpp"
+#include "io/run_file.hpp"
+#include "support/systems.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+using namespace gouge;
+using namespace gouge::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+class CorruptFile : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("gouge_corrupt_" + std::to_string(getpid()));
+        fs::create_directories(dir);
+        good = (dir / "good.h5").string();
+        Simulation s = sheared_packing(8, 4);
+        s.prepare();
+        s.advance(50);
+        write_run_file(good, s, nlohmann::json::object(), current_provenance({}));
+    }
+    std::string copy(const std::string& name) {
+        const std::string p = (dir / name).string();
+        fs::copy_file(good, p, fs::copy_options::overwrite_existing);
+        return p;
+    }
+    static std::string message(const std::string& path) {
+        try {
+            read_run_file(path);
+        } catch (const CorruptFileError& e) {
+            return e.what();
+        }
+        return "(accepted)";
+    }
+    fs::path dir;
+    std::string good;
+};
+
+TEST_F(CorruptFile, TheIntactFileIsAccepted) { EXPECT_EQ(message(good), "(accepted)"); }
+
+TEST_F(CorruptFile, TruncatedFileIsRefused) {
+    const std::string p = copy("truncated.h5");
+    fs::resize_file(p, fs::file_size(p) / 2);
+    EXPECT_NE(message(p).find("not a readable HDF5 file"), std::string::npos) << message(p);
+}
+
+TEST_F(CorruptFile, FlippedByteInADatasetIsRefused) {
+    const std::string p = copy("flipped.h5");
+    // Find the position dataset's storage and flip one byte in it.
+    haddr_t offset;
+    {
+        const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        const hid_t d = H5Dopen2(f, "/state/position", H5P_DEFAULT);
+        offset = H5Dget_offset(d);
+        H5Dclose(d);
+        H5Fclose(f);
+    }
+    ASSERT_NE(offset, HADDR_UNDEF);
+    std::fstream io(p, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekg(static_cast<std::streamoff>(offset + 100));
+    char byte;
+    io.read(&byte, 1);
+    byte ^= 0x10;
+    io.seekp(static_cast<std::streamoff>(offset + 100));
+    io.write(&byte, 1);
+    io.close();
+    EXPECT_NE(message(p).find("checksum mismatch in dataset /state/position"), std::string::npos)
+        << message(p);
+}
+
+TEST_F(CorruptFile, MissingDatasetIsRefused) {
+    const std::string p = copy("missing.h5");
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "/pairs/shear_spring", H5P_DEFAULT);
+    H5Fclose(f);
+    EXPECT_NE(message(p).find("missing dataset /pairs/shear_spring"), std::string::npos)
+        << message(p);
+}
+
+TEST_F(CorruptFile, NewerVersionIsRefused) {
+    const std::string p = copy("newer.h5");
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    const std::int64_t v = run_file_format_version + 1;
+    H5Awrite(a, H5T_NATIVE_INT64, &v);
+    H5Aclose(a);
+    H5Fclose(f);
+    EXPECT_NE(message(p).find("written by a newer gouge"), std::string::npos) << message(p);
+}
+
+TEST_F(CorruptFile, ANonGougeFileIsRefused) {
+    const std::string p = (dir / "other.h5").string();
+    const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    EXPECT_NE(message(p).find("not a gouge run file"), std::string::npos) << message(p);
+}
+
+}  // namespace

@@ -1,0 +1,128 @@
+// Bit-exact restarts and forks: 2N steps straight == N steps, checkpoint, restart, N steps.
+
+#include "io/run_file.hpp"
+#include "support/systems.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+using namespace gouge;
+using namespace gouge::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_file(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("gouge_restart_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+void expect_same_run(const Simulation& a, const Simulation& b) {
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_TRUE(bitwise_equal(a.p.x, b.p.x));
+    EXPECT_TRUE(bitwise_equal(a.p.v, b.p.v));
+    EXPECT_TRUE(bitwise_equal(a.p.w, b.p.w));
+    EXPECT_TRUE(bitwise_equal(a.p.f, b.p.f));
+    ASSERT_EQ(a.series.rows(), b.series.rows());
+    for (size_t c = 0; c < a.series.columns.size(); ++c)
+        EXPECT_EQ(std::memcmp(a.series.columns[c].data(), b.series.columns[c].data(),
+                              sizeof(double) * a.series.rows()),
+                  0)
+            << "series " << a.series.names[c];
+    ASSERT_EQ(a.pairs.pair_count(), b.pairs.pair_count());
+    for (Index k = 0; k < a.pairs.pair_count(); ++k) {
+        ASSERT_TRUE(a.pairs.history[k].spring == b.pairs.history[k].spring);
+        ASSERT_EQ(a.pairs.history[k].sliding, b.pairs.history[k].sliding);
+    }
+}
+
+struct Case {
+    Integrator integrator;
+    int writer_threads, reader_threads;
+};
+
+class Restart : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Restart, TwoNStepsEqualNStepsCheckpointRestartNSteps) {
+    const Case c = GetParam();
+    const int n = 600;
+    omp_set_num_threads(c.writer_threads);
+    Simulation straight = sheared_packing();
+    straight.integrator = c.integrator;
+    straight.prepare();
+    straight.advance(2 * n);
+
+    Simulation first = sheared_packing();
+    first.integrator = c.integrator;
+    first.prepare();
+    first.advance(n);
+    const std::string path = temp_file("half.h5");
+    write_run_file(path, first, nlohmann::json{{"test", "restart"}}, current_provenance({}));
+    omp_set_num_threads(c.reader_threads);
+    RestoredRun restored = read_run_file(path);
+    restored.sim.advance(n);
+    omp_set_num_threads(omp_get_num_procs());
+
+    EXPECT_GT(straight.series.column("sticking").back(), 20);  // history is in play
+    EXPECT_GT(straight.pairs.builds, 2);                        // and the list was rebuilt
+    expect_same_run(straight, restored.sim);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    IntegratorsAndThreads, Restart,
+    ::testing::Values(Case{Integrator::symplectic_euler, 1, 1}, Case{Integrator::symplectic_euler, 2, 2},
+                      Case{Integrator::symplectic_euler, 2, 1}, Case{Integrator::velocity_verlet, 1, 2},
+                      Case{Integrator::velocity_verlet, 2, 2}));
+
+TEST(Fork, AmplitudeZeroReproducesTheParentBitForBit) {
+    Simulation parent = sheared_packing();
+    parent.prepare();
+    parent.advance(300);
+    const std::string path = temp_file("fork.h5");
+    write_run_file(path, parent, nlohmann::json::object(), current_provenance({}));
+    parent.advance(500);
+
+    RestoredRun fork = read_run_file(path);
+    Vibration v;
+    v.amplitude = 0.0;
+    v.t_prime = fork.sim.time() + 0.01;
+    fork.sim.sets[1].axis[1].vibration = v;
+    fork.sim.advance(500);
+    expect_same_run(parent, fork.sim);
+}
+
+TEST(Fork, NonzeroAmplitudeStartsFromTheParentAndAppliesTheDrive) {
+    Simulation parent = sheared_packing();
+    parent.prepare();
+    parent.advance(300);
+    const std::string path = temp_file("fork2.h5");
+    write_run_file(path, parent, nlohmann::json::object(), current_provenance({}));
+
+    RestoredRun fork = read_run_file(path);
+    EXPECT_TRUE(bitwise_equal(fork.sim.p.x, parent.p.x));
+    Vibration v;
+    v.amplitude = 1e-3;
+    v.frequency = 50;
+    v.tau = 0.002;
+    v.duration = 0.004;
+    v.t_prime = fork.sim.time() + 0.008;
+    BoundarySet& bottom = fork.sim.sets[1];
+    bottom.axis[1].vibration = v;
+    const Index member = bottom.members.front();
+    const double y0 = bottom.x0(1, 0);
+    double peak = 0;
+    for (int k = 0; k < 300; ++k) {
+        fork.sim.advance(1);
+        const double u = v.displacement(fork.sim.time());
+        ASSERT_NEAR(fork.sim.p.x(1, member) - y0, u, 1e-15);
+        peak = std::max(peak, std::abs(u));
+    }
+    EXPECT_GT(peak, 1e-4);
+}
+
+}  // namespace
