@@ -12,10 +12,13 @@ add_library(gouge_solver STATIC
     io/json_reader.cpp
     io/particle_file.cpp
     io/scene_loader.cpp
+    io/drive_reader.cpp
     io/hdf5.cpp
     io/run_file.cpp
     io/inspect.cpp
     scene/lattice_gas.cpp
+    scene/space_filling.cpp
+    scene/sheared_layer.cpp
 )
 target_include_directories(gouge_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -3,6 +3,7 @@
 
 #include "core/errors.hpp"
 #include "engine/runner.hpp"
+#include "io/drive_reader.hpp"
 #include "io/inspect.hpp"
 #include "io/run_file.hpp"
 #include "io/scene_loader.hpp"
@@ -17,55 +18,72 @@ using namespace gouge;
 
 namespace {
 
-int run_command(const std::string& scene_path, const std::string& restart, const std::string& out,
-                std::int64_t steps, double until, int threads, bool force,
-                double checkpoint_every, const std::vector<double>& checkpoint_at) {
-    if (threads > 0) omp_set_num_threads(threads);
+struct RunOptions {
+    std::string scene, restart, drive, out;
+    std::int64_t steps = -1;
+    double until = NAN, checkpoint_every = 0;
+    int threads = 0;
+    bool force = false;
+    std::vector<double> checkpoint_at;
+};
+
+int run_command(const RunOptions& o) {
+    if (o.threads > 0) omp_set_num_threads(o.threads);
     Simulation sim;
     nlohmann::json scene;
     Provenance prov;
     std::int64_t scene_steps = 0;
-    double dt_safety = 0.5;
+    std::optional<SettleRule> settle;
     std::string origin;
-    if (!restart.empty()) {
-        RestoredRun r = read_run_file(restart);
+    if (!o.restart.empty()) {
+        RestoredRun r = read_run_file(o.restart);
         sim = std::move(r.sim);
         scene = std::move(r.scene);
         prov = r.provenance;
-        origin = restart;
+        origin = o.restart;
+        if (!o.drive.empty()) {
+            const nlohmann::json patch = read_json_file(o.drive);
+            apply_drive_patch(sim, patch, o.drive);
+            scene["drive_patches"].push_back({{"time", sim.time()}, {"patch", patch}});
+            prov = current_provenance(scene);
+        }
     } else {
-        LoadedScene loaded = load_scene(scene_path);
+        LoadedScene loaded = load_scene(o.scene);
         sim = std::move(loaded.sim);
         scene = std::move(loaded.scene);
         scene_steps = loaded.steps;
-        dt_safety = loaded.dt_safety;
+        settle = loaded.settle;
         prov = current_provenance(scene);
-        origin = scene_path;
-        if (!force) check_time_step(sim, dt_safety, origin);
+        origin = o.scene;
+        if (!o.force) check_time_step(sim, loaded.dt_safety, origin);
         sim.prepare();
     }
     std::int64_t n = scene_steps;
-    if (steps >= 0) n = steps;
-    if (!std::isnan(until)) n = std::llround(until / sim.dt) - sim.step;
-    if (n < 0) throw ConfigError(origin + ": --until is before the current time " +
-                                 std::to_string(sim.time()));
+    if (o.steps >= 0) n = o.steps;
+    if (!std::isnan(o.until)) n = std::llround(o.until / sim.dt) - sim.step;
+    if (n < 0)
+        throw ConfigError(origin + ": --until is before the current time " +
+                          std::to_string(sim.time()));
     const StabilityEstimate est = sim.stability();
     std::cerr << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
               << prov.scene_hash << (prov.run_id.empty() ? "" : " run " + prov.run_id) << "\n"
               << "[info] " << sim.p.size() << " particles, " << sim.bonds.size() << " bonds, dt "
-              << sim.dt << " (critical " << est.critical_dt << "), " << n << " steps from t="
-              << sim.time() << ", " << omp_get_max_threads() << " threads\n";
+              << sim.dt << " (critical " << est.critical_dt << "), " << n
+              << (settle ? " steps at most" : " steps") << " from t=" << sim.time() << ", "
+              << omp_get_max_threads() << " threads\n";
     RunRequest req;
     req.steps = n;
-    req.out = out;
-    req.checkpoint_prefix = out.size() > 3 && out.ends_with(".h5") ? out.substr(0, out.size() - 3)
-                                                                    : out;
-    req.checkpoint_every = checkpoint_every;
-    req.checkpoint_at = checkpoint_at;
-    req.label = out;
+    req.out = o.out;
+    req.checkpoint_prefix =
+        o.out.size() > 3 && o.out.ends_with(".h5") ? o.out.substr(0, o.out.size() - 3) : o.out;
+    req.checkpoint_every = o.checkpoint_every;
+    req.checkpoint_at = o.checkpoint_at;
+    req.label = o.out;
+    req.settle = settle;
     const RunSummary s = execute_run(sim, scene, prov, req);
+    if (s.settled) std::cerr << "[info] settled at t=" << sim.time() << "\n";
     std::cerr << "[info] done: " << s.steps << " steps in " << s.seconds << " s, "
-              << s.particle_steps_per_second << " particle-steps/s; wrote " << out << "\n";
+              << s.particle_steps_per_second << " particle-steps/s; wrote " << o.out << "\n";
     return 0;
 }
 
@@ -76,25 +94,23 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     auto* run = app.add_subcommand("run", "run a scene, or continue a checkpoint");
-    std::string scene, restart, out;
-    std::int64_t steps = -1;
-    double until = NAN, checkpoint_every = 0;
-    int threads = 0;
-    bool force = false;
-    std::vector<double> checkpoint_at;
-    run->add_option("scene", scene, "scene JSON file")->check(CLI::ExistingFile);
-    run->add_option("--restart", restart, "continue from this checkpoint or run file")
+    RunOptions o;
+    run->add_option("scene", o.scene, "scene JSON file")->check(CLI::ExistingFile);
+    run->add_option("--restart", o.restart, "continue from this checkpoint or run file")
         ->check(CLI::ExistingFile);
-    run->add_option("--out", out, "run file to write (HDF5)")->required();
-    auto* o_steps = run->add_option("--steps", steps, "number of steps (overrides the scene)")
+    run->add_option("--drive", o.drive,
+                    "with --restart: replace the motions of boundary sets (a fork), JSON file")
+        ->check(CLI::ExistingFile);
+    run->add_option("--out", o.out, "run file to write (HDF5)")->required();
+    auto* o_steps = run->add_option("--steps", o.steps, "number of steps (overrides the scene)")
                         ->check(CLI::NonNegativeNumber);
-    run->add_option("--until", until, "run until this absolute time (t0)")->excludes(o_steps);
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+    run->add_option("--until", o.until, "run until this absolute time (t0)")->excludes(o_steps);
+    run->add_option("--threads", o.threads, "OpenMP threads (default: all cores)")
         ->check(CLI::PositiveNumber);
-    run->add_flag("--force", force, "run even if dt exceeds the stable fraction");
-    run->add_option("--checkpoint-every", checkpoint_every, "write a checkpoint every T (t0)")
+    run->add_flag("--force", o.force, "run even if dt exceeds the stable fraction");
+    run->add_option("--checkpoint-every", o.checkpoint_every, "write a checkpoint every T (t0)")
         ->check(CLI::PositiveNumber);
-    run->add_option("--checkpoint-at", checkpoint_at, "write checkpoints at these times (t0)")
+    run->add_option("--checkpoint-at", o.checkpoint_at, "write checkpoints at these times (t0)")
         ->delimiter(',');
 
     auto* inspect = app.add_subcommand("inspect", "describe a run file or checkpoint");
@@ -108,12 +124,15 @@ int main(int argc, char** argv) {
     }
     try {
         if (*run) {
-            if (scene.empty() == restart.empty()) {
+            if (o.scene.empty() == o.restart.empty()) {
                 std::cerr << "dem run: give either a scene file or --restart CHECKPOINT.h5\n";
                 return 2;
             }
-            return run_command(scene, restart, out, steps, until, threads, force,
-                               checkpoint_every, checkpoint_at);
+            if (!o.drive.empty() && o.restart.empty()) {
+                std::cerr << "dem run: --drive goes with --restart\n";
+                return 2;
+            }
+            return run_command(o);
         }
         describe_file(file, std::cout);
         return 0;

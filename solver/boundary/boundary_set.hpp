@@ -50,6 +50,9 @@ struct BoundarySet {
 
 // Makes the members prescribed (inv_mass = inv_inertia = 0) and records their reference positions.
 void attach(BoundarySet& set, Particles& p);
+// Makes the current positions the reference positions and clears the motion's accumulated state
+// (x0 + offset(t) becomes the new x0, bit for bit the positions the members have now).
+void rebase(BoundarySet& set, const Particles& p);
 // Places the members at time t and gives them the drive's velocity; zero angular velocity.
 void place(const BoundarySet& set, Particles& p, double t);
 // Advances the servos of the set by one step from the current forces.

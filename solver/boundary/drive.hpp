@@ -16,15 +16,20 @@ struct VelocityRamp {
 
     double velocity(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0) return 0.0;
-        if (s >= ramp_time) return v0;
+        if (s <= 0.0)
+            return 0.0;
+        if (s >= ramp_time)
+            return v0;
         return 0.5 * v0 * (1.0 - std::cos(std::numbers::pi * s / ramp_time));
     }
     double displacement(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0) return 0.0;
-        if (s >= ramp_time) return v0 * (s - 0.5 * ramp_time);
-        return 0.5 * v0 * (s - ramp_time / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_time));
+        if (s <= 0.0)
+            return 0.0;
+        if (s >= ramp_time)
+            return v0 * (s - 0.5 * ramp_time);
+        return 0.5 * v0 *
+               (s - ramp_time / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_time));
     }
 };
 
@@ -53,7 +58,8 @@ struct Vibration {
         const double df = 0.5 / tau * (1.0 / (c1 * c1) - 1.0 / (c2 * c2));
         return amplitude * (df * std::sin(omega * s) + envelope(t) * omega * std::cos(omega * s));
     }
-    // Interval outside which |u| < 1e-8 A (4 tau before, T + 4 tau after), where drops and energies are measured..
+    // Interval outside which |u| < 1e-8 A (4 tau before, T + 4 tau after), where drops and energies
+    // are measured..
     double window_begin() const { return t_prime - 4.0 * tau; }
     double window_end() const { return t_prime + duration + 4.0 * tau; }
 };

@@ -13,9 +13,9 @@ namespace gouge {
 
 struct Bonds {
     BondedSpring law;
-    std::vector<Index> i, j;       // i < j
-    std::vector<double> r0;        // equilibrium length
-    std::vector<double> shift_x;   // periodic shift added to x_j - x_i
+    std::vector<Index> i, j;      // i < j
+    std::vector<double> r0;       // equilibrium length
+    std::vector<double> shift_x;  // periodic shift added to x_j - x_i
     // Per particle: the bonds it takes part in (ascending), for the gather.
     std::vector<Index> by_particle_start;
     std::vector<Index> by_particle;

@@ -30,7 +30,7 @@ enum class PairState : std::uint8_t { apart = 0, sticking = 1, slipping = 2 };
 
 struct ForceField {
     std::array<HookeCundallStrack, kind_count * kind_count> material{};  // by material_row()
-    std::array<std::string, kind_count * kind_count> law_name{};  // as the scene named it
+    std::array<std::string, kind_count * kind_count> law_name{};         // as the scene named it
     std::vector<ElasticWall> walls;
     StiffnessScaling scaling = StiffnessScaling::none;
     double damping = 0.0;  // viscous drag coefficient nu: F = -nu m v, M = -nu I w
@@ -46,7 +46,7 @@ struct ForceWorkspace {
     Mat3X pair_torque_i;  // torque on the owner
     Mat3X pair_torque_j;  // torque on the partner
     std::vector<PairState> pair_state;
-    Mat3X bond_force;     // force on bond end i
+    Mat3X bond_force;  // force on bond end i
 };
 
 // Evaluates all forces at the current positions and velocities into p.f and p.torque.

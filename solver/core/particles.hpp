@@ -10,15 +10,15 @@
 namespace gouge {
 
 struct Particles {
-    Mat3X x;            // position (unwrapped in X: periodic images are handled by the pair list)
-    Mat3X v;            // velocity
-    Mat3X w;            // angular velocity
-    Mat3X f;            // force of the last evaluation
-    Mat3X torque;       // torque of the last evaluation
+    Mat3X x;       // position (unwrapped in X: periodic images are handled by the pair list)
+    Mat3X v;       // velocity
+    Mat3X w;       // angular velocity
+    Mat3X f;       // force of the last evaluation
+    Mat3X torque;  // torque of the last evaluation
     VecX radius;
     VecX mass;
-    VecX inv_mass;      // 0 for a particle whose motion is prescribed
-    VecX inv_inertia;   // 0 for a particle that does not rotate (blocks) or is prescribed
+    VecX inv_mass;     // 0 for a particle whose motion is prescribed
+    VecX inv_inertia;  // 0 for a particle that does not rotate (blocks) or is prescribed
     std::vector<Id> id;
     std::vector<Group> group;
 

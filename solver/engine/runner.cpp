@@ -1,6 +1,6 @@
 #include "engine/runner.hpp"
 
-#include <unistd.h>
+#include "core/errors.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <iostream>
 #include <set>
+#include <sstream>
+#include <unistd.h>
 
 namespace gouge {
 
@@ -27,12 +29,13 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     std::set<std::int64_t> stops;
     for (double t : req.checkpoint_at) {
         const auto s = static_cast<std::int64_t>(std::llround(t / sim.dt));
-        if (s > first && s <= last) stops.insert(s);
+        if (s > first && s <= last)
+            stops.insert(s);
     }
     if (req.checkpoint_every > 0) {
-        const auto every =
-            std::max<std::int64_t>(1, std::llround(req.checkpoint_every / sim.dt));
-        for (std::int64_t s = (first / every + 1) * every; s <= last; s += every) stops.insert(s);
+        const auto every = std::max<std::int64_t>(1, std::llround(req.checkpoint_every / sim.dt));
+        for (std::int64_t s = (first / every + 1) * every; s <= last; s += every)
+            stops.insert(s);
     }
     stops.insert(last);
 
@@ -40,7 +43,8 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     const auto start = clock::now();
     auto last_report = start;
     auto progress = [&](const Simulation& s) {
-        if (req.progress_seconds <= 0) return;
+        if (req.progress_seconds <= 0)
+            return;
         const auto now = clock::now();
         if (std::chrono::duration<double>(now - last_report).count() < req.progress_seconds)
             return;
@@ -59,20 +63,62 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
         std::cerr << line << (tty ? "\r" : "\n") << std::flush;
     };
 
+    // Settling is judged on samples: the run goes on in chunks of sample_every steps.
+    std::int64_t settled_since = -1;
+    size_t gouge_count = 0;
+    for (const Group& g : sim.p.group)
+        gouge_count += g.kind == Kind::gouge ? 1 : 0;
+    auto settled = [&]() {
+        const SettleRule& rule = *req.settle;
+        const double sigma = sim.series.column("normal_stress").back();
+        const double ke = sim.series.column("kinetic_energy").back() /
+                          static_cast<double>(std::max<size_t>(gouge_count, 1));
+        const bool ok = std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress &&
+                        ke <= rule.kinetic_energy;
+        if (!ok) {
+            settled_since = -1;
+            return false;
+        }
+        if (settled_since < 0)
+            settled_since = sim.step;
+        return static_cast<double>(sim.step - settled_since) * sim.dt >= rule.hold;
+    };
+
     for (std::int64_t stop : stops) {
-        sim.advance(stop - sim.step, progress);
-        if (stop == last) break;
+        if (req.settle) {
+            while (sim.step < stop && !summary.settled) {
+                sim.advance(std::min(sim.sample_every, stop - sim.step), progress);
+                summary.settled = settled();
+            }
+        } else {
+            sim.advance(stop - sim.step, progress);
+        }
+        if (stop == last || summary.settled)
+            break;
         const std::string path = checkpoint_path(req.checkpoint_prefix, stop);
         write_run_file(path, sim, scene, prov);
         summary.checkpoints.push_back(path);
-        if (req.on_checkpoint) req.on_checkpoint(path, stop);
+        if (req.on_checkpoint)
+            req.on_checkpoint(path, stop);
     }
-    if (tty && req.progress_seconds > 0) std::cerr << "\n";
-    summary.steps = req.steps;
+    if (tty && req.progress_seconds > 0)
+        std::cerr << "\n";
+    summary.steps = sim.step - first;
     summary.seconds = std::chrono::duration<double>(clock::now() - start).count();
     summary.particle_steps_per_second =
-        static_cast<double>(req.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
-    if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
+        static_cast<double>(summary.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
+    if (req.settle && !summary.settled) {
+        std::ostringstream msg;
+        msg << req.label << ": did not settle within " << req.steps << " steps (t = " << sim.time()
+            << "): normal stress " << sim.series.column("normal_stress").back() << " (target "
+            << req.settle->stress << " +- " << 100 * req.settle->tolerance
+            << "%), kinetic energy per gouge particle "
+            << sim.series.column("kinetic_energy").back() / std::max<size_t>(gouge_count, 1)
+            << " (below " << req.settle->kinetic_energy << " wanted)";
+        throw NumericalError(msg.str());
+    }
+    if (!req.out.empty())
+        write_run_file(req.out, sim, scene, prov);
     return summary;
 }
 

@@ -10,25 +10,37 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gouge {
 
+// Ends a run early once the normal stress on a set has been within `tolerance` of `stress` and the
+// kinetic energy per free particle below `kinetic_energy` for `hold` t0 (consolidation).
+struct SettleRule {
+    double stress = 0.0;           // target normal stress (model units)
+    double tolerance = 0.01;       // relative
+    double kinetic_energy = 1e-7;  // per gouge particle, M0 L0^2 / t0^2
+    double hold = 0.05;            // t0
+};
+
 struct RunRequest {
     std::int64_t steps = 0;
-    std::string out;                         // final run file ("" = none)
-    std::string checkpoint_prefix;           // checkpoints go to <prefix>_<step>.h5
-    double checkpoint_every = 0.0;           // t0; 0 = never
-    std::vector<double> checkpoint_at;       // absolute times
-    double progress_seconds = 5.0;           // a progress line at most this often; <= 0: none
-    std::string label = "run";               // names the run in progress lines
+    std::string out;                    // final run file ("" = none)
+    std::string checkpoint_prefix;      // checkpoints go to <prefix>_<step>.h5
+    double checkpoint_every = 0.0;      // t0; 0 = never
+    std::vector<double> checkpoint_at;  // absolute times
+    double progress_seconds = 5.0;      // a progress line at most this often; <= 0: none
+    std::string label = "run";          // names the run in progress lines
+    std::optional<SettleRule> settle;   // stop early when settled (steps is then a cap)
     // Called after each checkpoint is written (path, step); for orchestration.
     std::function<void(const std::string&, std::int64_t)> on_checkpoint;
 };
 
 struct RunSummary {
     std::int64_t steps = 0;
+    bool settled = false;
     double seconds = 0.0;
     double particle_steps_per_second = 0.0;
     std::vector<std::string> checkpoints;

@@ -62,6 +62,7 @@ public:
 private:
     PairExclusions exclusions;  // bonded pairs, computed once in prepare()
     void sample();
+    void sample_final_state();
     bool dense(double t) const;
     void check_and_maybe_rebuild();
 };

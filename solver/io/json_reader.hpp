@@ -35,9 +35,8 @@ public:
     double number(const nlohmann::json& obj, const std::string& path, const std::string& key,
                   std::optional<double> fallback,
                   const std::function<std::string(double)>& check = nullptr);
-    std::int64_t integer(const nlohmann::json& obj, const std::string& path,
-                         const std::string& key, std::optional<std::int64_t> fallback,
-                         std::int64_t min_value);
+    std::int64_t integer(const nlohmann::json& obj, const std::string& path, const std::string& key,
+                         std::optional<std::int64_t> fallback, std::int64_t min_value);
     std::string string(const nlohmann::json& obj, const std::string& path, const std::string& key,
                        std::optional<std::string> fallback,
                        const std::vector<std::string>& choices = {});

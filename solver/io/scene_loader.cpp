@@ -1,8 +1,10 @@
 #include "io/scene_loader.hpp"
 
 #include "core/errors.hpp"
+#include "io/drive_reader.hpp"
 #include "io/json_reader.hpp"
 #include "io/particle_file.hpp"
+#include "scene/sheared_layer.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -20,17 +22,21 @@ namespace {
 
 std::string read_text(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw ConfigError(path + ": cannot open the scene file");
+    if (!in)
+        throw ConfigError(path + ": cannot open the scene file");
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
 
-int axis_of(const std::string& a) { return a == "x" ? 0 : a == "y" ? 1 : 2; }
+int axis_of(const std::string& a) {
+    return a == "x" ? 0 : a == "y" ? 1 : 2;
+}
 
 void read_particles(JsonReader& r, const json& doc, const std::string& folder, Particles& p) {
     const json& src = doc.contains("particles") ? doc.at("particles") : json();
-    if (!r.object(src, "/particles", {"file", "inline"})) return;
+    if (!r.object(src, "/particles", {"file", "inline"}))
+        return;
     if (src.contains("inline")) {
         // Rows [id, x, y, z, radius, group] or [..., vx, vy, vz, wx, wy, wz]; group as code.
         const json& rows = src.at("inline");
@@ -44,7 +50,8 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder, P
             const std::string rp = "/particles/inline/" + std::to_string(k);
             const bool shape = row.is_array() && (row.size() == 6 || row.size() == 12);
             bool numbers = shape;
-            for (size_t c = 0; shape && c < row.size(); ++c) numbers = numbers && row[c].is_number();
+            for (size_t c = 0; shape && c < row.size(); ++c)
+                numbers = numbers && row[c].is_number();
             const auto g = numbers ? group_from_code(row[5].get<int>()) : std::nullopt;
             if (!numbers || !g || !(row[4].get<double>() > 0)) {
                 r.error(rp, row,
@@ -61,13 +68,16 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder, P
                 p.w.col(i) = Vec3(row[9], row[10], row[11]);
             }
         }
-        if (src.contains("file")) r.error("/particles", "give either file or inline, not both");
+        if (src.contains("file"))
+            r.error("/particles", "give either file or inline, not both");
         return;
     }
     const std::string file = r.string(src, "/particles", "file", std::nullopt);
-    if (file.empty()) return;
+    if (file.empty())
+        return;
     fs::path fp(file);
-    if (fp.is_relative()) fp = fs::path(folder) / fp;
+    if (fp.is_relative())
+        fp = fs::path(folder) / fp;
     read_particle_file(fp.string(), p);
 }
 
@@ -89,50 +99,6 @@ HookeCundallStrack read_material(JsonReader& r, const json& m, const std::string
                     "must be <= mu_static (" + std::to_string(h.mu_static) + ")");
     }
     return h;
-}
-
-void read_motion(JsonReader& r, const json& set, const std::string& path, const std::string& ax,
-                 AxisMotion& m, double area) {
-    if (!set.contains(ax)) return;
-    const json& a = set.at(ax);
-    const std::string p = path + "/" + ax;
-    if (a.is_string()) {
-        if (a.get<std::string>() != "fixed") r.error(p, a, "must be \"fixed\" or an object");
-        return;
-    }
-    if (!r.object(a, p, {"velocity", "ramp_time", "start", "vibration", "servo"})) return;
-    if (a.contains("velocity")) {
-        VelocityRamp v;
-        v.v0 = r.number(a, p, "velocity", std::nullopt);
-        v.ramp_time = r.number(a, p, "ramp_time", 0.0, non_negative("t0"));
-        v.t_start = r.number(a, p, "start", 0.0);
-        m.ramp = v;
-    }
-    if (a.contains("vibration")) {
-        const json& v = a.at("vibration");
-        const std::string vp = p + "/vibration";
-        if (r.object(v, vp, {"amplitude", "frequency", "tau", "duration", "t_prime"})) {
-            Vibration vib;
-            vib.amplitude = r.number(v, vp, "amplitude", std::nullopt, non_negative("L0"));
-            vib.frequency = r.number(v, vp, "frequency", 1000.0, positive("1/t0"));
-            vib.tau = r.number(v, vp, "tau", 0.01, positive("t0"));
-            vib.duration = r.number(v, vp, "duration", 0.02, non_negative("t0"));
-            vib.t_prime = r.number(v, vp, "t_prime", std::nullopt);
-            m.vibration = vib;
-        }
-    }
-    if (a.contains("servo")) {
-        const json& s = a.at("servo");
-        const std::string sp = p + "/servo";
-        if (r.object(s, sp, {"stress", "push", "gain", "max_speed"})) {
-            Servo sv;
-            sv.load = r.number(s, sp, "stress", std::nullopt, non_negative("M0/(L0 t0^2)")) * area;
-            sv.push = r.string(s, sp, "push", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
-            sv.gain = r.number(s, sp, "gain", std::nullopt, positive("L0/(t0 force)"));
-            sv.max_speed = r.number(s, sp, "max_speed", 0.1, positive("L0/t0"));
-            m.servo = sv;
-        }
-    }
 }
 
 }  // namespace
@@ -164,29 +130,33 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     const json box = doc.value("box", json::object());
     if (r.object(box, "/box", {"periodic_x", "lx"})) {
         sim.box.periodic_x = r.boolean(box, "/box", "periodic_x", false);
-        sim.box.lx = r.number(box, "/box", "lx", sim.box.periodic_x ? std::nullopt
-                                                                  : std::optional<double>(0.0),
+        sim.box.lx = r.number(box, "/box", "lx",
+                              sim.box.periodic_x ? std::nullopt : std::optional<double>(0.0),
                               non_negative("L0"));
     }
     double lz = 0.0;
     if (doc.contains("walls")) {
         const json& walls = doc.at("walls");
-        if (!walls.is_array()) r.error("/walls", walls, "must be an array of walls");
+        if (!walls.is_array())
+            r.error("/walls", walls, "must be an array of walls");
         std::vector<double> zs;
         for (size_t k = 0; walls.is_array() && k < walls.size(); ++k) {
             const std::string wp = "/walls/" + std::to_string(k);
             const json& w = walls[k];
-            if (!r.object(w, wp, {"axis", "position", "side", "stiffness"})) continue;
+            if (!r.object(w, wp, {"axis", "position", "side", "stiffness"}))
+                continue;
             ElasticWall ew;
             ew.axis = static_cast<std::uint8_t>(
                 axis_of(r.string(w, wp, "axis", std::nullopt, {"x", "y", "z"})));
             ew.position = r.number(w, wp, "position", std::nullopt);
             ew.side = r.string(w, wp, "side", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
             ew.k = r.number(w, wp, "stiffness", std::nullopt, positive("M0/t0^2"));
-            if (ew.axis == 2) zs.push_back(ew.position);
+            if (ew.axis == 2)
+                zs.push_back(ew.position);
             sim.ff.walls.push_back(ew);
         }
-        if (zs.size() == 2) lz = std::abs(zs[1] - zs[0]);
+        if (zs.size() == 2)
+            lz = std::abs(zs[1] - zs[0]);
     }
     sim.ff.scaling = r.string(doc, "", "stiffness_scaling", "none", {"none", "radius"}) == "radius"
                          ? StiffnessScaling::radius
@@ -195,10 +165,12 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
 
     // Materials: every pair of kinds present in the scene needs one.
     std::set<int> kinds;
-    for (const Group& g : p.group) kinds.insert(static_cast<int>(g.kind));
+    for (const Group& g : p.group)
+        kinds.insert(static_cast<int>(g.kind));
     std::set<int> have;
     const json materials = doc.value("materials", json::array());
-    if (!materials.is_array()) r.error("/materials", materials, "must be an array");
+    if (!materials.is_array())
+        r.error("/materials", materials, "must be an array");
     for (size_t k = 0; materials.is_array() && k < materials.size(); ++k) {
         const std::string mp = "/materials/" + std::to_string(k);
         const json& m = materials[k];
@@ -230,10 +202,10 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     for (int a : kinds)
         for (int b : kinds)
             if (a <= b && !have.count(material_row(static_cast<Kind>(a), static_cast<Kind>(b))))
-                r.error("/materials",
-                        std::string("no material between \"") + kind_name(static_cast<Kind>(a)) +
-                            "\" and \"" + kind_name(static_cast<Kind>(b)) +
-                            "\" (both occur in the scene)");
+                r.error("/materials", std::string("no material between \"") +
+                                          kind_name(static_cast<Kind>(a)) + "\" and \"" +
+                                          kind_name(static_cast<Kind>(b)) +
+                                          "\" (both occur in the scene)");
 
     // Bonds.
     if (doc.contains("bonds")) {
@@ -242,18 +214,34 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             const double tol = r.number(b, "/bonds", "tolerance", std::nullopt,
                                         in_range(0.0, 0.5, "fraction of ri + rj"));
             const double kr = r.number(b, "/bonds", "stiffness", std::nullopt, positive("M0/t0^2"));
-            if (r.ok()) sim.bonds = make_bonds(p, sim.box, tol, kr);
+            if (r.ok())
+                sim.bonds = make_bonds(p, sim.box, tol, kr);
         }
     }
 
     // Run control.
     const json run = doc.value("run", json::object());
-    if (r.object(run, "/run", {"dt", "integrator", "steps", "until", "sample_every", "skin",
-                               "dt_safety", "dense_windows"})) {
+    if (r.object(run, "/run",
+                 {"dt", "integrator", "steps", "until", "sample_every", "skin", "dt_safety",
+                  "dense_windows", "settle"})) {
+        if (run.contains("settle")) {
+            const json& st = run.at("settle");
+            const std::string sp = "/run/settle";
+            if (r.object(st, sp, {"stress", "tolerance", "kinetic_energy", "hold"})) {
+                SettleRule rule;
+                rule.stress = r.number(st, sp, "stress", std::nullopt, positive("M0/(L0 t0^2)"));
+                rule.tolerance = r.number(st, sp, "tolerance", 0.01, in_range(1e-6, 0.5));
+                rule.kinetic_energy = r.number(st, sp, "kinetic_energy", 1e-7,
+                                               positive("M0 L0^2/t0^2 per gouge particle"));
+                rule.hold = r.number(st, sp, "hold", 0.05, non_negative("t0"));
+                out.settle = rule;
+            }
+        }
         sim.dt = r.number(run, "/run", "dt", 1.5e-5, positive("t0"));
         const std::string integ = r.string(run, "/run", "integrator", "symplectic_euler",
                                            {"symplectic_euler", "velocity_verlet"});
-        if (auto i = integrator_from_name(integ)) sim.integrator = *i;
+        if (auto i = integrator_from_name(integ))
+            sim.integrator = *i;
         sim.sample_every = r.integer(run, "/run", "sample_every", 100, 1);
         sim.skin = r.number(run, "/run", "skin", 0.1, positive("L0"));
         out.dt_safety = r.number(run, "/run", "dt_safety", 0.5, in_range(1e-3, 2.0));
@@ -271,7 +259,8 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             for (size_t k = 0; good && k < dw.size(); ++k) {
                 good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
                        dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
-                if (good) sim.dense_windows.emplace_back(dw[k][0], dw[k][1]);
+                if (good)
+                    sim.dense_windows.emplace_back(dw[k][0], dw[k][1]);
             }
             if (!good)
                 r.error("/run/dense_windows", dw, "must be a list of [begin, end] times (t0)");
@@ -283,8 +272,8 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     double area = sim.box.lx * lz;
     std::string stress_set, bottom_set;
     if (r.object(obs, "/observe", {"stress_set", "bottom_set", "area"})) {
-        area = r.number(obs, "/observe", "area", area > 0 ? std::optional<double>(area)
-                                                          : std::optional<double>(1.0),
+        area = r.number(obs, "/observe", "area",
+                        area > 0 ? std::optional<double>(area) : std::optional<double>(1.0),
                         positive("L0^2"));
         stress_set = r.string(obs, "/observe", "stress_set", "");
         bottom_set = r.string(obs, "/observe", "bottom_set", "");
@@ -293,23 +282,26 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
 
     // Boundary sets.
     const json sets = doc.value("boundary_sets", json::array());
-    if (!sets.is_array()) r.error("/boundary_sets", sets, "must be an array");
+    if (!sets.is_array())
+        r.error("/boundary_sets", sets, "must be an array");
     std::vector<bool> taken(p.size(), false);
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "select", "x", "y", "z"})) continue;
+        if (!r.object(s, sp, {"name", "select", "x", "y", "z"}))
+            continue;
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
-        if (sim.set_index(bs.name) >= 0) r.error(sp + "/name", s.at("name"), "must be unique");
+        if (sim.set_index(bs.name) >= 0)
+            r.error(sp + "/name", s.at("name"), "must be unique");
         const json sel = s.value("select", json::object());
         const std::string selp = sp + "/select";
-        if (r.object(sel, selp, {"groups", "y_min", "y_max", "ids"})) {
+        if (r.object(sel, selp, {"groups", "y_min", "y_max", "ids", "outermost"})) {
             std::set<int> codes;
             bool by_group = sel.contains("groups");
             for (const json& g : sel.value("groups", json::array())) {
-                const auto grp = g.is_string() ? group_from_name(g.get<std::string>())
-                                               : std::optional<Group>();
+                const auto grp =
+                    g.is_string() ? group_from_name(g.get<std::string>()) : std::optional<Group>();
                 if (!grp)
                     r.error(selp + "/groups", g,
                             "must name groups: gouge, substrate_hcp, substrate_roughness, "
@@ -328,9 +320,12 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                     r.error(selp + "/ids", id, "must be particle ids (integers)");
             }
             for (Index i = 0; i < p.size(); ++i) {
-                if (by_group && !codes.count(group_code(p.group[i]))) continue;
-                if (p.x(1, i) < ymin || p.x(1, i) > ymax) continue;
-                if (by_id && !ids.count(p.id[i])) continue;
+                if (by_group && !codes.count(group_code(p.group[i])))
+                    continue;
+                if (p.x(1, i) < ymin || p.x(1, i) > ymax)
+                    continue;
+                if (by_id && !ids.count(p.id[i]))
+                    continue;
                 if (taken[i]) {
                     r.error(selp, "particle id " + std::to_string(p.id[i]) +
                                       " is already in another boundary set");
@@ -339,13 +334,15 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                 taken[i] = true;
                 bs.members.push_back(i);
             }
-            if (bs.members.empty() && r.ok()) r.error(selp, sel, "selects no particle");
+            if (bs.members.empty() && r.ok())
+                r.error(selp, sel, "selects no particle");
         }
-        read_motion(r, s, sp, "x", bs.axis[0], area);
-        read_motion(r, s, sp, "y", bs.axis[1], area);
-        read_motion(r, s, sp, "z", bs.axis[2], area);
+        for (int a = 0; a < 3; ++a)
+            read_motion(r, s, sp, a, bs.axis[a], area, 0.0);
         sim.sets.push_back(std::move(bs));
     }
+    if (out.settle && stress_set.empty())
+        r.error("/run/settle", "needs /observe/stress_set to measure the normal stress");
     if (!stress_set.empty()) {
         sim.observe.stress_set = sim.set_index(stress_set);
         if (sim.observe.stress_set < 0)
@@ -357,13 +354,15 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             r.error("/observe/bottom_set", obs.at("bottom_set"), "must name a boundary set");
     }
     r.finish();
-    for (BoundarySet& bs : sim.sets) attach(bs, p);
+    for (BoundarySet& bs : sim.sets)
+        attach(bs, p);
     return out;
 }
 
 void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin) {
     const StabilityEstimate est = sim.stability();
-    if (!(sim.dt > dt_safety * est.critical_dt)) return;
+    if (!(sim.dt > dt_safety * est.critical_dt))
+        return;
     std::ostringstream msg;
     msg << origin << ": /run/dt = " << sim.dt << ": must be <= " << dt_safety * est.critical_dt
         << " (dt_safety " << dt_safety << " x critical step " << est.critical_dt

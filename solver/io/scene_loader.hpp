@@ -2,6 +2,7 @@
 // Scene JSON -> a ready Simulation. The keys are documented in docs/scene.md; every problem is
 // reported together, naming the file, the JSON path and what was expected.
 
+#include "engine/runner.hpp"
 #include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -14,9 +15,10 @@ namespace gouge {
 
 struct LoadedScene {
     Simulation sim;
-    nlohmann::json scene;       // the scene as given (particles inlined), kept in run files
-    std::int64_t steps = 0;     // steps the scene asks for (run.steps or run.until)
-    double dt_safety = 0.5;     // refuse dt > dt_safety * critical dt unless forced
+    nlohmann::json scene;    // the scene as given (particles inlined), kept in run files
+    std::int64_t steps = 0;  // steps the scene asks for (run.steps or run.until)
+    double dt_safety = 0.5;  // refuse dt > dt_safety * critical dt unless forced
+    std::optional<SettleRule> settle;  // run.settle: stop once consolidated
 };
 
 // Reads the scene file. Particle files are resolved relative to the scene file's folder.

@@ -16,8 +16,8 @@ Particles lattice_gas(const LatticeGasSpec& s) {
             for (int x = 0; x < s.nx; ++x, ++i) {
                 p.id[i] = i + 1;
                 p.group[i] = Group{Kind::gouge, Block::none};
-                p.x.col(i) = Vec3((x + 0.5) * s.spacing, (y + 0.5) * s.spacing,
-                                  s.origin_z + z * s.spacing);
+                p.x.col(i) =
+                    Vec3((x + 0.5) * s.spacing, (y + 0.5) * s.spacing, s.origin_z + z * s.spacing);
                 p.radius[i] = s.rmin + (s.rmax - s.rmin) * unit(rng);
                 p.v.col(i) = Vec3(sym(s.speed), sym(s.speed), sym(s.speed));
                 p.w.col(i) = Vec3(sym(s.spin), sym(s.spin), sym(s.spin));

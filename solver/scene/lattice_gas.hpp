@@ -13,9 +13,9 @@ struct LatticeGasSpec {
     int nx = 10, ny = 10, nz = 5;
     double spacing = 1.12;
     double rmin = 0.35, rmax = 0.55;
-    double speed = 0.5;       // each velocity component uniform in [-speed, speed]
-    double spin = 0.0;        // each angular velocity component uniform in [-spin, spin]
-    double origin_z = 0.56;   // centre of the first layer in Z
+    double speed = 0.5;      // each velocity component uniform in [-speed, speed]
+    double spin = 0.0;       // each angular velocity component uniform in [-spin, spin]
+    double origin_z = 0.56;  // centre of the first layer in Z
     std::uint64_t seed = 1;
 };
 

@@ -36,8 +36,10 @@ Impact collide(Simulation& s) {
         s.advance(1);
         const double g = gap(s, 0, 1);
         const double t = s.time();
-        if (begin < 0 && g_prev >= 0 && g < 0) begin = t_prev + (t - t_prev) * g_prev / (g_prev - g);
-        if (begin >= 0 && g_prev < 0 && g >= 0) end = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+        if (begin < 0 && g_prev >= 0 && g < 0)
+            begin = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+        if (begin >= 0 && g_prev < 0 && g >= 0)
+            end = t_prev + (t - t_prev) * g_prev / (g_prev - g);
         g_prev = g;
     }
     s.advance(10);  // free flight after the contact
@@ -111,7 +113,11 @@ TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
     const double r = 1.0;
     Simulation s = make_sim(
         spheres({{1, Vec3(0, 0, 0), r, Vec3::Zero(), Vec3::Zero(), {Kind::hcp, Block::substrate}},
-                 {2, Vec3(2 * r + 1e-3, 0, 0), r, Vec3::Zero(), Vec3::Zero(),
+                 {2,
+                  Vec3(2 * r + 1e-3, 0, 0),
+                  r,
+                  Vec3::Zero(),
+                  Vec3::Zero(),
                   {Kind::hcp, Block::substrate}}}),
         1e-6);
     s.bonds.law.kr = paper::k_bond;
@@ -126,7 +132,8 @@ TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
         const double t0 = s.time();
         s.advance(1);
         const double g = gap(s, 0, 1);
-        if (prev < 0 && g >= 0) crossings.push_back(t0 + s.dt * (-prev) / (g - prev));
+        if (prev < 0 && g >= 0)
+            crossings.push_back(t0 + s.dt * (-prev) / (g - prev));
         prev = g;
     }
     ASSERT_EQ(crossings.size(), 6u);
@@ -141,9 +148,8 @@ class PressedOnWall : public ::testing::TestWithParam<StiffnessScaling> {};
 // wall and the pair carry the same force: k_w d_w = k_p d_p, d_w + d_p = D.
 TEST_P(PressedOnWall, SettlesAtTheStaticBalanceOfWallAndContact) {
     const double r = 0.5, rk = 0.4, push = 2e-4;
-    Simulation s = make_sim(spheres({{1, Vec3(0, 0, r), r},
-                                     {2, Vec3(0, 0, 2 * r + rk - push), rk}}),
-                            1e-5);
+    Simulation s =
+        make_sim(spheres({{1, Vec3(0, 0, r), r}, {2, Vec3(0, 0, 2 * r + rk - push), rk}}), 1e-5);
     s.ff.scaling = GetParam();
     s.ff.walls.push_back(ElasticWall{2, 0.0, 1.0, paper::k_contact});
     s.ff.damping = 200.0;

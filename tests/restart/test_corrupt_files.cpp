@@ -46,7 +46,9 @@ protected:
     std::string good;
 };
 
-TEST_F(CorruptFile, TheIntactFileIsAccepted) { EXPECT_EQ(message(good), "(accepted)"); }
+TEST_F(CorruptFile, TheIntactFileIsAccepted) {
+    EXPECT_EQ(message(good), "(accepted)");
+}
 
 TEST_F(CorruptFile, TruncatedFileIsRefused) {
     const std::string p = copy("truncated.h5");

@@ -69,15 +69,16 @@ TEST_P(Restart, TwoNStepsEqualNStepsCheckpointRestartNSteps) {
     omp_set_num_threads(omp_get_num_procs());
 
     EXPECT_GT(straight.series.column("sticking").back(), 20);  // history is in play
-    EXPECT_GT(straight.pairs.builds, 2);                        // and the list was rebuilt
+    EXPECT_GT(straight.pairs.builds, 2);                       // and the list was rebuilt
     expect_same_run(straight, restored.sim);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    IntegratorsAndThreads, Restart,
-    ::testing::Values(Case{Integrator::symplectic_euler, 1, 1}, Case{Integrator::symplectic_euler, 2, 2},
-                      Case{Integrator::symplectic_euler, 2, 1}, Case{Integrator::velocity_verlet, 1, 2},
-                      Case{Integrator::velocity_verlet, 2, 2}));
+INSTANTIATE_TEST_SUITE_P(IntegratorsAndThreads, Restart,
+                         ::testing::Values(Case{Integrator::symplectic_euler, 1, 1},
+                                           Case{Integrator::symplectic_euler, 2, 2},
+                                           Case{Integrator::symplectic_euler, 2, 1},
+                                           Case{Integrator::velocity_verlet, 1, 2},
+                                           Case{Integrator::velocity_verlet, 2, 2}));
 
 TEST(Fork, AmplitudeZeroReproducesTheParentBitForBit) {
     Simulation parent = sheared_packing();

@@ -3,9 +3,8 @@
 
 #include "contact/hooke_cundall_strack.hpp"
 
-#include <gtest/gtest.h>
-
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -65,8 +64,7 @@ TEST(HookeCundallStrack, ShearSpringStaysInTheTangentPlaneUnderRigidRotation) {
 TEST(HookeCundallStrack, RepulsionMemberHasNoShear) {
     const HookeCundallStrack repulsion{2e4, 0, 0, 0};
     ShearHistory h;
-    const ContactForce f =
-        evaluate(repulsion, Vec3(0, 1, 0), 1e-3, Vec3(3, 0, 0), 1e-3, 1.0, h);
+    const ContactForce f = evaluate(repulsion, Vec3(0, 1, 0), 1e-3, Vec3(3, 0, 0), 1e-3, 1.0, h);
     EXPECT_DOUBLE_EQ(f.normal[1], -20.0);
     EXPECT_EQ(f.tangential.norm(), 0.0);
     EXPECT_EQ(h.spring.norm(), 0.0);

@@ -1,0 +1,127 @@
+#include "io/drive_reader.hpp"
+
+#include "core/errors.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace gouge {
+
+using nlohmann::json;
+
+void read_motion(JsonReader& r, const json& set, const std::string& path, int axis, AxisMotion& m,
+                 double area, double now) {
+    const std::string ax = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+    if (!set.contains(ax))
+        return;
+    const json& a = set.at(ax);
+    const std::string p = path + "/" + ax;
+    if (a.is_string()) {
+        if (a.get<std::string>() != "fixed")
+            r.error(p, a, "must be \"fixed\" or an object");
+        return;
+    }
+    if (!r.object(a, p, {"velocity", "ramp_time", "start", "vibration", "servo"}))
+        return;
+    if (a.contains("velocity")) {
+        VelocityRamp v;
+        v.v0 = r.number(a, p, "velocity", std::nullopt);
+        v.ramp_time = r.number(a, p, "ramp_time", 0.0, non_negative("t0"));
+        v.t_start = r.number(a, p, "start", now);
+        m.ramp = v;
+    }
+    if (a.contains("vibration")) {
+        const json& v = a.at("vibration");
+        const std::string vp = p + "/vibration";
+        if (r.object(v, vp, {"amplitude", "frequency", "tau", "duration", "t_prime"})) {
+            Vibration vib;
+            vib.amplitude = r.number(v, vp, "amplitude", std::nullopt, non_negative("L0"));
+            vib.frequency = r.number(v, vp, "frequency", 1000.0, positive("1/t0"));
+            vib.tau = r.number(v, vp, "tau", 0.01, positive("t0"));
+            vib.duration = r.number(v, vp, "duration", 0.02, non_negative("t0"));
+            vib.t_prime = r.number(v, vp, "t_prime", std::nullopt);
+            m.vibration = vib;
+        }
+    }
+    if (a.contains("servo")) {
+        const json& s = a.at("servo");
+        const std::string sp = p + "/servo";
+        if (r.object(s, sp, {"stress", "push", "gain", "max_speed"})) {
+            Servo sv;
+            sv.load = r.number(s, sp, "stress", std::nullopt, non_negative("M0/(L0 t0^2)")) * area;
+            sv.push = r.string(s, sp, "push", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
+            sv.gain = r.number(s, sp, "gain", std::nullopt, positive("L0/(t0 force)"));
+            sv.max_speed = r.number(s, sp, "max_speed", 0.1, positive("L0/t0"));
+            m.servo = sv;
+        }
+    }
+}
+
+void apply_drive_patch(Simulation& sim, const json& patch, const std::string& origin) {
+    JsonReader r(origin);
+    if (!r.object(patch, "", {"boundary_sets", "dense_windows", "description"}))
+        r.finish();
+    const json sets = patch.value("boundary_sets", json::array());
+    if (!sets.is_array())
+        r.error("/boundary_sets", sets, "must be an array");
+    std::vector<std::pair<int, BoundarySet>> replaced;
+    for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
+        const std::string sp = "/boundary_sets/" + std::to_string(k);
+        const json& s = sets[k];
+        if (!r.object(s, sp, {"name", "x", "y", "z"}))
+            continue;
+        const std::string name = r.string(s, sp, "name", std::nullopt);
+        const int index = sim.set_index(name);
+        if (index < 0) {
+            std::string names;
+            for (const auto& b : sim.sets)
+                names += (names.empty() ? "" : ", ") + b.name;
+            r.error(sp + "/name", s.at("name"),
+                    "must name a boundary set of the run (" + names + ")");
+            continue;
+        }
+        BoundarySet b = sim.sets[index];
+        for (int a = 0; a < 3; ++a) {
+            b.axis[a] = AxisMotion{};
+            read_motion(r, s, sp, a, b.axis[a], sim.observe.area, sim.time());
+        }
+        replaced.emplace_back(index, std::move(b));
+    }
+    std::vector<std::pair<double, double>> windows;
+    if (patch.contains("dense_windows")) {
+        const json& dw = patch.at("dense_windows");
+        bool good = dw.is_array();
+        for (size_t k = 0; good && k < dw.size(); ++k) {
+            good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
+                   dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
+            if (good)
+                windows.emplace_back(dw[k][0], dw[k][1]);
+        }
+        if (!good)
+            r.error("/dense_windows", dw, "must be a list of [begin, end] times (t0)");
+    }
+    r.finish();
+    for (auto& [index, b] : replaced) {
+        rebase(sim.sets[index], sim.p);
+        const Mat3X x0 = sim.sets[index].x0;
+        sim.sets[index] = std::move(b);
+        sim.sets[index].x0 = x0;
+    }
+    for (const auto& w : windows)
+        sim.dense_windows.push_back(w);
+}
+
+json read_json_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in)
+        throw ConfigError(path + ": cannot open");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    JsonReader r(path);
+    json doc = r.parse(ss.str());
+    r.finish();
+    return doc;
+}
+
+}  // namespace gouge

@@ -1,0 +1,29 @@
+#pragma once
+// Prescribed motions of boundary sets from JSON, in scene files and in drive patches.
+//
+// A drive patch replaces the motions of named boundary sets of a running simulation (a fork):
+//   {"boundary_sets": [{"name": "substrate_outer", "y": {"vibration": {...}}}],
+//    "dense_windows": [[t0, t1]]}
+// Each named set is first rebased (its reference positions become its current positions), so the
+// new motion starts exactly where the old one left the set; axes not given are then fixed. A
+// velocity ramp's "start" defaults to the current time.
+
+#include "engine/simulation.hpp"
+#include "io/json_reader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace gouge {
+
+// Reads set[axis] ("x", "y", "z"): "fixed" or {"velocity", "ramp_time", "start", "vibration",
+// "servo"}. Servo stresses are converted to loads with `area`.
+void read_motion(JsonReader& r, const nlohmann::json& set, const std::string& path, int axis,
+                 AxisMotion& m, double area, double now);
+
+void apply_drive_patch(Simulation& sim, const nlohmann::json& patch, const std::string& origin);
+
+nlohmann::json read_json_file(const std::string& path);
+
+}  // namespace gouge

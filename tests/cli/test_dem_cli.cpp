@@ -1,0 +1,165 @@
+// `dem run` and `dem inspect` as a user calls them: exit codes, one-line errors naming file, key
+// and expectation, the stability guard and the blow-up detector.
+
+#include "support/command.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+using namespace gouge::test;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string dem = std::string(GOUGE_BINARY_DIR) + "/bin/dem";
+
+// A small frictional packing between Z walls: 3 x 3 x 2 spheres on a lattice of spacing 1.
+json small_scene() {
+    json rows = json::array();
+    int id = 1;
+    for (int z = 0; z < 2; ++z)
+        for (int y = 0; y < 3; ++y)
+            for (int x = 0; x < 3; ++x)
+                rows.push_back({id++, 0.5 + x * 1.0, 0.5 + y * 1.0, 0.5 + z * 0.99,
+                                0.45 + 0.01 * ((x + y + z) % 3), 0, 0.01 * x, -0.01 * y, 0, 0, 0,
+                                0});
+    return {{"particles", {{"inline", rows}}},
+            {"box", {{"periodic_x", false}}},
+            {"walls",
+             {{{"axis", "z"}, {"position", 0.0}, {"side", "+"}, {"stiffness", 5.954e7}},
+              {{"axis", "z"}, {"position", 1.95}, {"side", "-"}, {"stiffness", 5.954e7}}}},
+            {"materials",
+             {{{"between", {"gouge", "gouge"}},
+               {"law", "hooke_cundall_strack"},
+               {"kn", 5.954e7},
+               {"ks", 5.954e7},
+               {"mu_static", 0.4},
+               {"mu_dynamic", 0.4}}}},
+            {"run", {{"dt", 1.5e-5}, {"steps", 200}, {"sample_every", 10}}}};
+}
+
+class DemCli : public ::testing::Test {
+protected:
+    void SetUp() override { dir = scratch_dir("dem_cli"); }
+    std::string scene_file(const json& scene, const std::string& name = "scene.json") {
+        const fs::path p = dir / name;
+        write_text(p, scene.dump(2));
+        return p.string();
+    }
+    fs::path dir;
+};
+
+TEST_F(DemCli, RunsAScene_WritesARunFile_AndInspectDescribesIt) {
+    const std::string scene = scene_file(small_scene());
+    const std::string out = (dir / "run.h5").string();
+    const CommandResult r = run_command(dem + " run " + scene + " --out " + out + " --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("particle-steps/s"), std::string::npos);
+    ASSERT_TRUE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out + ".tmp"));
+    const CommandResult i = run_command(dem + " inspect " + out);
+    ASSERT_EQ(i.exit_code, 0) << i.out;
+    EXPECT_NE(i.out.find("step 200"), std::string::npos) << i.out;
+    EXPECT_NE(i.out.find("particles 18"), std::string::npos) << i.out;
+    EXPECT_NE(i.out.find("21 samples"), std::string::npos) << i.out;
+}
+
+TEST_F(DemCli, RestartContinuesTheRun) {
+    const std::string scene = scene_file(small_scene());
+    const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string();
+    ASSERT_EQ(run_command(dem + " run " + scene + " --out " + a + " --steps 100").exit_code, 0);
+    const CommandResult r =
+        run_command(dem + " run --restart " + a + " --out " + b + " --steps 50");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(run_command(dem + " inspect " + b).out.find("step 150"), std::string::npos);
+}
+
+TEST_F(DemCli, UnknownKeyIsRejectedWithFileAndPath) {
+    json s = small_scene();
+    s["run"]["dtt"] = 1e-5;
+    const std::string scene = scene_file(s);
+    const CommandResult r =
+        run_command(dem + " run " + scene + " --out " + (dir / "x.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find(scene + ": /run/dtt: unknown key"), std::string::npos) << r.out;
+}
+
+TEST_F(DemCli, BadValuesAreAllReportedWithTheirExpectation) {
+    json s = small_scene();
+    s["run"]["dt"] = -1;
+    s["materials"][0]["mu_static"] = "high";
+    s["walls"][0]["axis"] = "w";
+    const std::string scene = scene_file(s);
+    const CommandResult r =
+        run_command(dem + " run " + scene + " --out " + (dir / "x.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("/run/dt = -1: must be > 0 (t0)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("/materials/0/mu_static = \"high\": must be a number"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("/walls/0/axis = \"w\": must be one of \"x\", \"y\", \"z\""),
+              std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(dir / "x.h5"));
+}
+
+TEST_F(DemCli, MissingMaterialAndMissingParticleFileAreBadInput) {
+    json s = small_scene();
+    s["materials"] = json::array();
+    CommandResult r =
+        run_command(dem + " run " + scene_file(s) + " --out " + (dir / "x.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("no material between \"gouge\" and \"gouge\""), std::string::npos)
+        << r.out;
+    s = small_scene();
+    s["particles"] = {{"file", "nowhere.txt"}};
+    r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "x.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("nowhere.txt: cannot open the particle file"), std::string::npos) << r.out;
+}
+
+TEST_F(DemCli, MalformedParticleFileNamesTheLine) {
+    write_text(dir / "bad.txt", "# id x y z r group\n1 0 0 0 0.5 gouge\n2 1 0 0 0.5\n");
+    json s = small_scene();
+    s["particles"] = {{"file", "bad.txt"}};
+    const CommandResult r =
+        run_command(dem + " run " + scene_file(s) + " --out " + (dir / "x.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("bad.txt:3: expected 6 columns"), std::string::npos) << r.out;
+}
+
+TEST_F(DemCli, ThreeTimesTheCriticalStepIsRefused_AndForcedItIsCaughtAsBlowUp) {
+    // Critical step sqrt(m/k) of the smallest sphere (r = 0.45): 6.4e-5.
+    json s = small_scene();
+    s["run"]["dt"] = 3 * 6.4e-5;
+    s["run"]["steps"] = 20000;
+    const std::string scene = scene_file(s);
+    const std::string out = (dir / "blow.h5").string();
+    CommandResult r = run_command(dem + " run " + scene + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("/run/dt = 0.000192: must be <= "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--force"), std::string::npos);
+    r = run_command(dem + " run " + scene + " --out " + out + " --force");
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("blow-up at step"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << "no NaN-filled run file is written";
+}
+
+TEST_F(DemCli, CorruptCheckpointIsRefusedWithExitCode2) {
+    write_text(dir / "junk.h5", "this is not hdf5");
+    const CommandResult r = run_command(dem + " run --restart " + (dir / "junk.h5").string() +
+                                        " --out " + (dir / "y.h5").string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("not a readable HDF5 file"), std::string::npos) << r.out;
+}
+
+TEST_F(DemCli, HelpAndUsageErrors) {
+    EXPECT_EQ(run_command(dem + " --help").exit_code, 0);
+    EXPECT_EQ(run_command(dem + " run --help").exit_code, 0);
+    EXPECT_EQ(run_command(dem + " run").exit_code, 2);
+    EXPECT_EQ(run_command(dem + " frobnicate").exit_code, 2);
+}
+
+}  // namespace
