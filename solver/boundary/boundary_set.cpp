@@ -8,12 +8,9 @@ Vec3 BoundarySet::offset(double t) const {
     Vec3 o = Vec3::Zero();
     for (int a = 0; a < 3; ++a) {
         const AxisMotion& m = axis[a];
-        if (m.ramp)
-            o[a] += m.ramp->displacement(t);
-        if (m.vibration)
-            o[a] += m.vibration->displacement(t);
-        if (m.servo)
-            o[a] += m.servo->offset;
+        if (m.ramp) o[a] += m.ramp->displacement(t);
+        if (m.vibration) o[a] += m.vibration->displacement(t);
+        if (m.servo) o[a] += m.servo->offset;
     }
     return o;
 }
@@ -22,27 +19,22 @@ Vec3 BoundarySet::velocity(double t) const {
     Vec3 v = Vec3::Zero();
     for (int a = 0; a < 3; ++a) {
         const AxisMotion& m = axis[a];
-        if (m.ramp)
-            v[a] += m.ramp->velocity(t);
-        if (m.vibration)
-            v[a] += m.vibration->velocity(t);
-        if (m.servo)
-            v[a] += m.servo->speed;
+        if (m.ramp) v[a] += m.ramp->velocity(t);
+        if (m.vibration) v[a] += m.vibration->velocity(t);
+        if (m.servo) v[a] += m.servo->speed;
     }
     return v;
 }
 
 Vec3 BoundarySet::total_force(const Particles& p) const {
     Vec3 f = Vec3::Zero();
-    for (Index i : members)
-        f += p.f.col(i);
+    for (Index i : members) f += p.f.col(i);
     return f;
 }
 
 Vec3 BoundarySet::mean_position(const Particles& p) const {
     Vec3 s = Vec3::Zero();
-    for (Index i : members)
-        s += p.x.col(i);
+    for (Index i : members) s += p.x.col(i);
     return members.empty() ? s : Vec3(s / static_cast<double>(members.size()));
 }
 
@@ -60,8 +52,7 @@ void attach(BoundarySet& set, Particles& p) {
 void rebase(BoundarySet& set, const Particles& p) {
     for (size_t k = 0; k < set.members.size(); ++k)
         set.x0.col(static_cast<Index>(k)) = p.x.col(set.members[k]);
-    for (AxisMotion& m : set.axis)
-        m = AxisMotion{};
+    for (AxisMotion& m : set.axis) m = AxisMotion{};
 }
 
 void place(const BoundarySet& set, Particles& p, double t) {
@@ -77,14 +68,11 @@ void place(const BoundarySet& set, Particles& p, double t) {
 
 void update_servos(BoundarySet& set, const Particles& p, double dt) {
     bool any = false;
-    for (const AxisMotion& m : set.axis)
-        any = any || m.servo.has_value();
-    if (!any)
-        return;
+    for (const AxisMotion& m : set.axis) any = any || m.servo.has_value();
+    if (!any) return;
     const Vec3 f = set.total_force(p);
     for (int a = 0; a < 3; ++a) {
-        if (!set.axis[a].servo)
-            continue;
+        if (!set.axis[a].servo) continue;
         Servo& s = *set.axis[a].servo;
         const double error = s.load + s.push * f[a];
         s.speed = std::clamp(s.push * s.gain * error, -s.max_speed, s.max_speed);

@@ -16,18 +16,14 @@ struct VelocityRamp {
 
     double velocity(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0)
-            return 0.0;
-        if (s >= ramp_time)
-            return v0;
+        if (s <= 0.0) return 0.0;
+        if (s >= ramp_time) return v0;
         return 0.5 * v0 * (1.0 - std::cos(std::numbers::pi * s / ramp_time));
     }
     double displacement(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0)
-            return 0.0;
-        if (s >= ramp_time)
-            return v0 * (s - 0.5 * ramp_time);
+        if (s <= 0.0) return 0.0;
+        if (s >= ramp_time) return v0 * (s - 0.5 * ramp_time);
         return 0.5 * v0 *
                (s - ramp_time / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_time));
     }

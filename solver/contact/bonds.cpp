@@ -35,13 +35,11 @@ void Bonds::index(Index particle_count) {
 PairExclusions Bonds::exclusions(Index particle_count) const {
     PairExclusions ex;
     ex.start.assign(particle_count + 1, 0);
-    for (Index b = 0; b < size(); ++b)
-        ++ex.start[i[b] + 1];
+    for (Index b = 0; b < size(); ++b) ++ex.start[i[b] + 1];
     std::partial_sum(ex.start.begin(), ex.start.end(), ex.start.begin());
     ex.partner.resize(size());
     std::vector<Index> fill(ex.start.begin(), ex.start.end() - 1);
-    for (Index b = 0; b < size(); ++b)
-        ex.partner[fill[i[b]]++] = j[b];
+    for (Index b = 0; b < size(); ++b) ex.partner[fill[i[b]]++] = j[b];
     for (Index a = 0; a < particle_count; ++a)
         std::sort(ex.partner.begin() + ex.start[a], ex.partner.begin() + ex.start[a + 1]);
     return ex;
@@ -58,18 +56,15 @@ Bonds make_bonds(const Particles& p, const Box& box, double tolerance, double kr
                     list);
     for (Index a = 0; a < n; ++a) {
         const Group ga = p.group[a];
-        if (ga.kind == Kind::gouge)
-            continue;
+        if (ga.kind == Kind::gouge) continue;
         for (Index k = list.owner_begin(a); k < list.owner_end(a); ++k) {
             const Index b = list.partner[k];
             const Group gb = p.group[b];
-            if (gb.kind == Kind::gouge || gb.block != ga.block)
-                continue;
+            if (gb.kind == Kind::gouge || gb.block != ga.block) continue;
             Vec3 d = p.x.col(b) - p.x.col(a);
             d[0] += list.shift_x[k];
             const double sum = p.radius[a] + p.radius[b];
-            if (d.norm() - sum < tolerance * sum)
-                bonds.add(a, b, sum, list.shift_x[k]);
+            if (d.norm() - sum < tolerance * sum) bonds.add(a, b, sum, list.shift_x[k]);
         }
     }
     bonds.index(n);

@@ -21,11 +21,9 @@ double ForceField::max_stiffness(Kind k, double radius, double rmax, const Bonds
         const auto& law = material[material_row(k, static_cast<Kind>(other))];
         kmax = std::max({kmax, law.kn * pair_scale, law.ks * pair_scale});
     }
-    if (k != Kind::gouge)
-        kmax = std::max(kmax, bonds.law.kr * pair_scale);
+    if (k != Kind::gouge) kmax = std::max(kmax, bonds.law.kr * pair_scale);
     const double wall_scale = scaling == StiffnessScaling::radius ? std::numbers::pi * radius : 1.0;
-    for (const auto& w : walls)
-        kmax = std::max(kmax, w.k * wall_scale);
+    for (const auto& w : walls) kmax = std::max(kmax, w.k * wall_scale);
     return kmax;
 }
 
@@ -89,8 +87,7 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
         ws.pair_torque_j.resize(3, np);
         ws.pair_state.resize(np);
     }
-    if (ws.bond_force.cols() != nb)
-        ws.bond_force.resize(3, nb);
+    if (ws.bond_force.cols() != nb) ws.bond_force.resize(3, nb);
     const bool radius_scaling = ff.scaling == StiffnessScaling::radius;
 
 #pragma omp parallel
@@ -134,8 +131,7 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
                 f[w.axis] += evaluate(w, p.x(w.axis, i), p.radius[i], wall_scale);
             if (ff.damping > 0.0 && p.inv_mass[i] > 0.0) {
                 f -= ff.damping * p.mass[i] * p.v.col(i);
-                if (p.inv_inertia[i] > 0.0)
-                    t -= ff.damping * p.inertia(i) * p.w.col(i);
+                if (p.inv_inertia[i] > 0.0) t -= ff.damping * p.inertia(i) * p.w.col(i);
             }
             p.f.col(i) = f;
             p.torque.col(i) = t;

@@ -52,8 +52,7 @@ inline ContactForce evaluate(const HookeCundallStrack& law, const Vec3& n, doubl
     if (s2 > 0.0) {
         s -= n * n.dot(s);
         const double t2 = s.squaredNorm();
-        if (t2 > 0.0)
-            s *= std::sqrt(s2 / t2);
+        if (t2 > 0.0) s *= std::sqrt(s2 / t2);
     }
     s += v_t * dt;
     const double trial = ks * s.norm();

@@ -26,8 +26,7 @@ inline constexpr std::array<std::string_view, 5> group_names = {
     "gouge", "substrate_hcp", "substrate_roughness", "driver_hcp", "driver_roughness"};
 
 inline int group_code(Group g) {
-    if (g.kind == Kind::gouge)
-        return 0;
+    if (g.kind == Kind::gouge) return 0;
     const int base = g.block == Block::substrate ? 1 : 3;
     return base + (g.kind == Kind::roughness ? 1 : 0);
 }
@@ -51,8 +50,7 @@ inline std::optional<Group> group_from_code(int code) {
 
 inline std::optional<Group> group_from_name(std::string_view name) {
     for (int c = 0; c < static_cast<int>(group_names.size()); ++c)
-        if (group_names[c] == name)
-            return group_from_code(c);
+        if (group_names[c] == name) return group_from_code(c);
     return std::nullopt;
 }
 
@@ -61,12 +59,9 @@ inline std::string group_name(Group g) {
 }
 
 inline std::optional<Kind> kind_from_name(std::string_view name) {
-    if (name == "gouge")
-        return Kind::gouge;
-    if (name == "hcp")
-        return Kind::hcp;
-    if (name == "roughness")
-        return Kind::roughness;
+    if (name == "gouge") return Kind::gouge;
+    if (name == "hcp") return Kind::hcp;
+    if (name == "roughness") return Kind::roughness;
     return std::nullopt;
 }
 

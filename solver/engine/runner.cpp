@@ -29,13 +29,11 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     std::set<std::int64_t> stops;
     for (double t : req.checkpoint_at) {
         const auto s = static_cast<std::int64_t>(std::llround(t / sim.dt));
-        if (s > first && s <= last)
-            stops.insert(s);
+        if (s > first && s <= last) stops.insert(s);
     }
     if (req.checkpoint_every > 0) {
         const auto every = std::max<std::int64_t>(1, std::llround(req.checkpoint_every / sim.dt));
-        for (std::int64_t s = (first / every + 1) * every; s <= last; s += every)
-            stops.insert(s);
+        for (std::int64_t s = (first / every + 1) * every; s <= last; s += every) stops.insert(s);
     }
     stops.insert(last);
 
@@ -43,31 +41,31 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     const auto start = clock::now();
     auto last_report = start;
     auto progress = [&](const Simulation& s) {
-        if (req.progress_seconds <= 0)
-            return;
+        if (req.progress_seconds <= 0) return;
         const auto now = clock::now();
-        if (std::chrono::duration<double>(now - last_report).count() < req.progress_seconds)
-            return;
+        if (std::chrono::duration<double>(now - last_report).count() < req.progress_seconds) return;
         last_report = now;
         const double elapsed = std::chrono::duration<double>(now - start).count();
         const double done = static_cast<double>(s.step - first);
         const double rate = done / std::max(elapsed, 1e-9);
         const double eta = static_cast<double>(last - s.step) / std::max(rate, 1e-9);
-        const double mu = s.series.rows() ? s.series.columns[2].back() : NAN;
+        const double mu = s.series.rows() ? s.series.column("mu").back() : NAN;
+        const double sigma = s.series.rows() ? s.series.column("normal_stress").back() : NAN;
+        const double ke = s.series.rows() ? s.series.column("kinetic_energy").back() : NAN;
         char line[256];
         std::snprintf(line, sizeof line,
-                      "[info] %s step=%lld t=%.6g mu=%.4f %.0f steps/s %.3g particle-steps/s "
+                      "[info] %s step=%lld t=%.6g mu=%.4f sigma=%.4g K=%.3g %.0f steps/s %.3g "
+                      "particle-steps/s "
                       "%.0f%% eta=%.0fs",
-                      req.label.c_str(), static_cast<long long>(s.step), s.time(), mu, rate,
-                      rate * s.p.size(), 100.0 * done / std::max<double>(1, req.steps), eta);
+                      req.label.c_str(), static_cast<long long>(s.step), s.time(), mu, sigma, ke,
+                      rate, rate * s.p.size(), 100.0 * done / std::max<double>(1, req.steps), eta);
         std::cerr << line << (tty ? "\r" : "\n") << std::flush;
     };
 
     // Settling is judged on samples: the run goes on in chunks of sample_every steps.
     std::int64_t settled_since = -1;
     size_t gouge_count = 0;
-    for (const Group& g : sim.p.group)
-        gouge_count += g.kind == Kind::gouge ? 1 : 0;
+    for (const Group& g : sim.p.group) gouge_count += g.kind == Kind::gouge ? 1 : 0;
     auto settled = [&]() {
         const SettleRule& rule = *req.settle;
         const double sigma = sim.series.column("normal_stress").back();
@@ -79,8 +77,7 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
             settled_since = -1;
             return false;
         }
-        if (settled_since < 0)
-            settled_since = sim.step;
+        if (settled_since < 0) settled_since = sim.step;
         return static_cast<double>(sim.step - settled_since) * sim.dt >= rule.hold;
     };
 
@@ -93,16 +90,13 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
         } else {
             sim.advance(stop - sim.step, progress);
         }
-        if (stop == last || summary.settled)
-            break;
+        if (stop == last || summary.settled) break;
         const std::string path = checkpoint_path(req.checkpoint_prefix, stop);
         write_run_file(path, sim, scene, prov);
         summary.checkpoints.push_back(path);
-        if (req.on_checkpoint)
-            req.on_checkpoint(path, stop);
+        if (req.on_checkpoint) req.on_checkpoint(path, stop);
     }
-    if (tty && req.progress_seconds > 0)
-        std::cerr << "\n";
+    if (tty && req.progress_seconds > 0) std::cerr << "\n";
     summary.steps = sim.step - first;
     summary.seconds = std::chrono::duration<double>(clock::now() - start).count();
     summary.particle_steps_per_second =
@@ -117,8 +111,7 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
             << " (below " << req.settle->kinetic_energy << " wanted)";
         throw NumericalError(msg.str());
     }
-    if (!req.out.empty())
-        write_run_file(req.out, sim, scene, prov);
+    if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
     return summary;
 }
 

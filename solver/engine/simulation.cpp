@@ -14,26 +14,22 @@ StabilityEstimate Simulation::stability() const {
     const double rmax = p.size() > 0 ? p.radius.maxCoeff() : 0.0;
     for (Index i = 0; i < p.size(); ++i) {
         const double k = ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds);
-        if (k <= 0.0)
-            continue;
+        if (k <= 0.0) continue;
         const double t = std::sqrt(p.mass[i] / k);
-        if (t < est.critical_dt)
-            est = {t, p.id[i], p.mass[i], k};
+        if (t < est.critical_dt) est = {t, p.id[i], p.mass[i], k};
     }
     return est;
 }
 
 int Simulation::set_index(const std::string& name) const {
     for (size_t s = 0; s < sets.size(); ++s)
-        if (sets[s].name == name)
-            return static_cast<int>(s);
+        if (sets[s].name == name) return static_cast<int>(s);
     return -1;
 }
 
 void Simulation::prepare(const Mat3X* x_at_build) {
     const double t = time();
-    for (const BoundarySet& s : sets)
-        place(s, p, t);
+    for (const BoundarySet& s : sets) place(s, p, t);
     exclusions = bonds.exclusions(p.size());
     PairList fresh;
     build_pair_list(p, x_at_build ? *x_at_build : p.x, box, skin, exclusions, pairs, fresh);
@@ -42,22 +38,19 @@ void Simulation::prepare(const Mat3X* x_at_build) {
         // Fresh start: the initial forces, with dt = 0 so that no shear spring advances.
         compute_forces(p, ff, bonds, pairs, 0.0, ws);
         forces_current = true;
-        if (step % sample_every == 0)
-            sample();
+        if (step % sample_every == 0) sample();
     }
 }
 
 bool Simulation::dense(double t) const {
     for (const auto& [a, b] : dense_windows)
-        if (t >= a && t <= b)
-            return true;
+        if (t >= a && t <= b) return true;
     return false;
 }
 
 void Simulation::sample() {
     const auto& steps = series.columns[1];
-    if (!steps.empty() && steps.back() == static_cast<double>(step))
-        return;  // already taken
+    if (!steps.empty() && steps.back() == static_cast<double>(step)) return;  // already taken
     series.append(sample_observables(time(), step, p, pairs, ws, sets, observe));
 }
 
@@ -87,8 +80,7 @@ void Simulation::check_and_maybe_rebuild() {
         const bool finite = std::isfinite(v2) && std::isfinite(w2) && std::isfinite(d2);
         if (!finite || v2 > speed_limit * speed_limit || w2 > speed_limit * speed_limit)
             bad = std::max(bad, i);
-        if (d2 > limit2)
-            rebuild = true;
+        if (d2 > limit2) rebuild = true;
     }
     if (bad >= 0) {
         // Report the first offending particle (serial, only on failure).
@@ -105,8 +97,7 @@ void Simulation::check_and_maybe_rebuild() {
                 what = "speed", value = p.v.col(i).norm();
             else if (p.w.col(i).norm() * p.radius[i] > speed_limit)
                 what = "surface speed (w r)", value = p.w.col(i).norm() * p.radius[i];
-            if (!what)
-                continue;
+            if (!what) continue;
             std::ostringstream msg;
             msg << "blow-up at step " << step << " (t = " << time() << "): particle id " << p.id[i]
                 << " " << what << " = " << value << " (limit " << speed_limit
@@ -115,8 +106,7 @@ void Simulation::check_and_maybe_rebuild() {
             throw NumericalError(msg.str());
         }
     }
-    if (rebuild)
-        rebuild_pairs();
+    if (rebuild) rebuild_pairs();
 }
 
 void Simulation::rebuild_pairs() {
@@ -134,29 +124,22 @@ void Simulation::advance(std::int64_t steps,
         if (integrator == Integrator::velocity_verlet) {
             integrate_before_force(integrator, p, dt);
             ++step;
-            for (const BoundarySet& b : sets)
-                place(b, p, time());
+            for (const BoundarySet& b : sets) place(b, p, time());
             check_and_maybe_rebuild();
             compute_forces(p, ff, bonds, pairs, dt, ws);
-            for (BoundarySet& b : sets)
-                update_servos(b, p, dt);
+            for (BoundarySet& b : sets) update_servos(b, p, dt);
             integrate_after_force(integrator, p, dt);
-            if (step % sample_every == 0 || dense(time()))
-                sample();
+            if (step % sample_every == 0 || dense(time())) sample();
         } else {
             compute_forces(p, ff, bonds, pairs, dt, ws);
-            if (step % sample_every == 0 || dense(time()))
-                sample();
-            for (BoundarySet& b : sets)
-                update_servos(b, p, dt);
+            if (step % sample_every == 0 || dense(time())) sample();
+            for (BoundarySet& b : sets) update_servos(b, p, dt);
             integrate_after_force(integrator, p, dt);
             ++step;
-            for (const BoundarySet& b : sets)
-                place(b, p, time());
+            for (const BoundarySet& b : sets) place(b, p, time());
             check_and_maybe_rebuild();
         }
-        if (progress && step % 1000 == 0)
-            progress(*this);
+        if (progress && step % 1000 == 0) progress(*this);
     }
     if (integrator == Integrator::symplectic_euler && steps > 0 &&
         (step % sample_every == 0 || dense(time())))

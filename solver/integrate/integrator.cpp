@@ -3,10 +3,8 @@
 namespace gouge {
 
 std::optional<Integrator> integrator_from_name(std::string_view name) {
-    if (name == "symplectic_euler")
-        return Integrator::symplectic_euler;
-    if (name == "velocity_verlet")
-        return Integrator::velocity_verlet;
+    if (name == "symplectic_euler") return Integrator::symplectic_euler;
+    if (name == "velocity_verlet") return Integrator::velocity_verlet;
     return std::nullopt;
 }
 
@@ -39,8 +37,7 @@ void kick_drift(Particles& p, double h, double dt) {
 }  // namespace
 
 void integrate_before_force(Integrator kind, Particles& p, double dt) {
-    if (kind == Integrator::velocity_verlet)
-        kick_drift(p, 0.5 * dt, dt);
+    if (kind == Integrator::velocity_verlet) kick_drift(p, 0.5 * dt, dt);
 }
 
 void integrate_after_force(Integrator kind, Particles& p, double dt) {

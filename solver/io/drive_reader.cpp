@@ -1,6 +1,7 @@
 #include "io/drive_reader.hpp"
 
 #include "core/errors.hpp"
+#include "io/material_reader.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -13,17 +14,14 @@ using nlohmann::json;
 void read_motion(JsonReader& r, const json& set, const std::string& path, int axis, AxisMotion& m,
                  double area, double now) {
     const std::string ax = axis == 0 ? "x" : axis == 1 ? "y" : "z";
-    if (!set.contains(ax))
-        return;
+    if (!set.contains(ax)) return;
     const json& a = set.at(ax);
     const std::string p = path + "/" + ax;
     if (a.is_string()) {
-        if (a.get<std::string>() != "fixed")
-            r.error(p, a, "must be \"fixed\" or an object");
+        if (a.get<std::string>() != "fixed") r.error(p, a, "must be \"fixed\" or an object");
         return;
     }
-    if (!r.object(a, p, {"velocity", "ramp_time", "start", "vibration", "servo"}))
-        return;
+    if (!r.object(a, p, {"velocity", "ramp_time", "start", "vibration", "servo"})) return;
     if (a.contains("velocity")) {
         VelocityRamp v;
         v.v0 = r.number(a, p, "velocity", std::nullopt);
@@ -60,23 +58,24 @@ void read_motion(JsonReader& r, const json& set, const std::string& path, int ax
 
 void apply_drive_patch(Simulation& sim, const json& patch, const std::string& origin) {
     JsonReader r(origin);
-    if (!r.object(patch, "", {"boundary_sets", "dense_windows", "description"}))
+    if (!r.object(patch, "",
+                  {"boundary_sets", "dense_windows", "damping", "materials", "description"}))
         r.finish();
+    ForceField ff = sim.ff;
+    if (patch.contains("materials")) read_materials(r, patch.at("materials"), "/materials", ff);
+    const double damping = r.number(patch, "", "damping", sim.ff.damping, non_negative("1/t0"));
     const json sets = patch.value("boundary_sets", json::array());
-    if (!sets.is_array())
-        r.error("/boundary_sets", sets, "must be an array");
+    if (!sets.is_array()) r.error("/boundary_sets", sets, "must be an array");
     std::vector<std::pair<int, BoundarySet>> replaced;
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "x", "y", "z"}))
-            continue;
+        if (!r.object(s, sp, {"name", "x", "y", "z"})) continue;
         const std::string name = r.string(s, sp, "name", std::nullopt);
         const int index = sim.set_index(name);
         if (index < 0) {
             std::string names;
-            for (const auto& b : sim.sets)
-                names += (names.empty() ? "" : ", ") + b.name;
+            for (const auto& b : sim.sets) names += (names.empty() ? "" : ", ") + b.name;
             r.error(sp + "/name", s.at("name"),
                     "must name a boundary set of the run (" + names + ")");
             continue;
@@ -95,11 +94,9 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         for (size_t k = 0; good && k < dw.size(); ++k) {
             good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
                    dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
-            if (good)
-                windows.emplace_back(dw[k][0], dw[k][1]);
+            if (good) windows.emplace_back(dw[k][0], dw[k][1]);
         }
-        if (!good)
-            r.error("/dense_windows", dw, "must be a list of [begin, end] times (t0)");
+        if (!good) r.error("/dense_windows", dw, "must be a list of [begin, end] times (t0)");
     }
     r.finish();
     for (auto& [index, b] : replaced) {
@@ -108,14 +105,14 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         sim.sets[index] = std::move(b);
         sim.sets[index].x0 = x0;
     }
-    for (const auto& w : windows)
-        sim.dense_windows.push_back(w);
+    for (const auto& w : windows) sim.dense_windows.push_back(w);
+    sim.ff = ff;
+    sim.ff.damping = damping;
 }
 
 json read_json_file(const std::string& path) {
     std::ifstream in(path);
-    if (!in)
-        throw ConfigError(path + ": cannot open");
+    if (!in) throw ConfigError(path + ": cannot open");
     std::stringstream ss;
     ss << in.rdbuf();
     JsonReader r(path);

@@ -3,7 +3,7 @@
 //
 // A drive patch replaces the motions of named boundary sets of a running simulation (a fork):
 //   {"boundary_sets": [{"name": "substrate_outer", "y": {"vibration": {...}}}],
-//    "dense_windows": [[t0, t1]]}
+//    "dense_windows": [[t0, t1]], "damping": 0, "materials": [...]}
 // Each named set is first rebased (its reference positions become its current positions), so the
 // new motion starts exactly where the old one left the set; axes not given are then fixed. A
 // velocity ramp's "start" defaults to the current time.

@@ -15,8 +15,7 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 }
 
 void Handle::reset() {
-    if (id_ >= 0 && close_)
-        close_(id_);
+    if (id_ >= 0 && close_) close_(id_);
     id_ = -1;
 }
 
@@ -29,8 +28,7 @@ File File::create(const std::string& path) {
     File f;
     f.path_ = path;
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (id < 0)
-        throw IoError(path + ": cannot create the HDF5 file");
+    if (id < 0) throw IoError(path + ": cannot create the HDF5 file");
     f.h_ = Handle(id, H5Fclose);
     return f;
 }
@@ -54,14 +52,12 @@ File File::open_read(const std::string& path) {
 }
 
 void File::flush() {
-    if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0)
-        throw IoError(path_ + ": flush failed");
+    if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0) throw IoError(path_ + ": flush failed");
 }
 
 void make_group(const File& f, const std::string& path) {
     Handle g(H5Gcreate2(f.id(), path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    if (!g.valid())
-        throw IoError(f.path() + ": cannot create group " + path);
+    if (!g.valid()) throw IoError(f.path() + ": cannot create group " + path);
 }
 
 bool exists(const File& f, const std::string& path) {
@@ -70,10 +66,8 @@ bool exists(const File& f, const std::string& path) {
     while (true) {
         const size_t next = path.find('/', pos);
         const std::string part = path.substr(0, next);
-        if (H5Lexists(f.id(), part.c_str(), H5P_DEFAULT) <= 0)
-            return false;
-        if (next == std::string::npos)
-            return true;
+        if (H5Lexists(f.id(), part.c_str(), H5P_DEFAULT) <= 0) return false;
+        if (next == std::string::npos) return true;
         pos = next + 1;
     }
 }
@@ -81,8 +75,7 @@ bool exists(const File& f, const std::string& path) {
 std::vector<std::string> children(const File& f, const std::string& group) {
     std::vector<std::string> names;
     Handle g(H5Gopen2(f.id(), group.c_str(), H5P_DEFAULT), H5Gclose);
-    if (!g.valid())
-        throw CorruptFileError(f.path() + ": missing group " + group);
+    if (!g.valid()) throw CorruptFileError(f.path() + ": missing group " + group);
     H5G_info_t info;
     H5Gget_info(g.id(), &info);
     for (hsize_t k = 0; k < info.nlinks; ++k) {
@@ -117,8 +110,7 @@ void write_raw(const File& f, const std::string& path, hid_t type, const void* d
     Handle ds(
         H5Dcreate2(f.id(), path.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
         H5Dclose);
-    if (!ds.valid())
-        throw IoError(f.path() + ": cannot create dataset " + path);
+    if (!ds.valid()) throw IoError(f.path() + ": cannot create dataset " + path);
     if (rows * cols > 0 && H5Dwrite(ds.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
         throw IoError(f.path() + ": cannot write dataset " + path);
     const std::int64_t sum = fnv1a64(data, rows * cols * H5Tget_size(type));
@@ -131,19 +123,16 @@ void write_raw(const File& f, const std::string& path, hid_t type, const void* d
 }
 
 Handle open_dataset(const File& f, const std::string& path) {
-    if (!exists(f, path))
-        throw CorruptFileError(f.path() + ": missing dataset " + path);
+    if (!exists(f, path)) throw CorruptFileError(f.path() + ": missing dataset " + path);
     Handle ds(H5Dopen2(f.id(), path.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!ds.valid())
-        throw CorruptFileError(f.path() + ": cannot open dataset " + path);
+    if (!ds.valid()) throw CorruptFileError(f.path() + ": cannot open dataset " + path);
     return ds;
 }
 
 template <class T>
 std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shape* s) {
     const Shape sh = shape(f, path);
-    if (s)
-        *s = sh;
+    if (s) *s = sh;
     std::vector<T> out(sh.rows * sh.cols);
     Handle ds = open_dataset(f, path);
     if (!out.empty() && H5Dread(ds.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
@@ -163,8 +152,7 @@ std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shap
 
 Handle open_object(const File& f, const std::string& path) {
     Handle o(H5Oopen(f.id(), path.c_str(), H5P_DEFAULT), H5Oclose);
-    if (!o.valid())
-        throw CorruptFileError(f.path() + ": missing object " + path);
+    if (!o.valid()) throw CorruptFileError(f.path() + ": missing object " + path);
     return o;
 }
 
@@ -173,8 +161,7 @@ Handle open_attr(const File& f, const std::string& path, const std::string& name
     if (H5Aexists(o.id(), name.c_str()) <= 0)
         throw CorruptFileError(f.path() + ": missing attribute " + name + " on " + path);
     Handle a(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
-    if (!a.valid())
-        throw CorruptFileError(f.path() + ": cannot open attribute " + name);
+    if (!a.valid()) throw CorruptFileError(f.path() + ": cannot open attribute " + name);
     return a;
 }
 
@@ -212,8 +199,7 @@ Shape shape(const File& f, const std::string& path) {
     Handle ds = open_dataset(f, path);
     Handle space(H5Dget_space(ds.id()), H5Sclose);
     const int rank = H5Sget_simple_extent_ndims(space.id());
-    if (rank < 1 || rank > 2)
-        throw CorruptFileError(f.path() + ": bad rank of " + path);
+    if (rank < 1 || rank > 2) throw CorruptFileError(f.path() + ": bad rank of " + path);
     hsize_t dims[2] = {0, 1};
     H5Sget_simple_extent_dims(space.id(), dims, nullptr);
     return {static_cast<size_t>(dims[0]), rank == 2 ? static_cast<size_t>(dims[1]) : 1};
@@ -266,8 +252,7 @@ std::string attr_string(const File& f, const std::string& path, const std::strin
     H5Tset_strpad(mem.id(), H5T_STR_NULLPAD);
     if (H5Aread(a.id(), mem.id(), s.data()) < 0)
         throw CorruptFileError(f.path() + ": cannot read attribute " + name);
-    while (!s.empty() && s.back() == '\0')
-        s.pop_back();
+    while (!s.empty() && s.back() == '\0') s.pop_back();
     return s;
 }
 

@@ -11,8 +11,7 @@ namespace gouge {
 namespace {
 std::string show(const nlohmann::json& v) {
     std::string s = v.dump();
-    if (s.size() > 60)
-        s = s.substr(0, 57) + "...";
+    if (s.size() > 60) s = s.substr(0, 57) + "...";
     return s;
 }
 std::string with_unit(const std::string& text, const std::string& unit) {
@@ -39,11 +38,9 @@ void JsonReader::error(const std::string& path, const std::string& message) {
 }
 
 void JsonReader::finish() const {
-    if (errors_.empty())
-        return;
+    if (errors_.empty()) return;
     std::ostringstream all;
-    for (size_t i = 0; i < errors_.size(); ++i)
-        all << (i ? "\n" : "") << errors_[i];
+    for (size_t i = 0; i < errors_.size(); ++i) all << (i ? "\n" : "") << errors_[i];
     throw ConfigError(all.str());
 }
 
@@ -56,8 +53,7 @@ bool JsonReader::object(const nlohmann::json& obj, const std::string& path,
     for (const auto& [key, value] : obj.items()) {
         if (!allowed.count(key)) {
             std::string keys;
-            for (const auto& k : allowed)
-                keys += (keys.empty() ? "" : ", ") + k;
+            for (const auto& k : allowed) keys += (keys.empty() ? "" : ", ") + k;
             error(path + "/" + key, "unknown key (expected one of: " + keys + ")");
         }
     }
@@ -87,8 +83,7 @@ double JsonReader::number(const nlohmann::json& obj, const std::string& path,
     }
     if (check) {
         const std::string why = check(x);
-        if (!why.empty())
-            error(p, v, why);
+        if (!why.empty()) error(p, v, why);
     }
     return x;
 }
@@ -110,8 +105,7 @@ std::int64_t JsonReader::integer(const nlohmann::json& obj, const std::string& p
         return fallback.value_or(min_value);
     }
     const std::int64_t x = v.get<std::int64_t>();
-    if (x < min_value)
-        error(p, v, "must be an integer >= " + std::to_string(min_value));
+    if (x < min_value) error(p, v, "must be an integer >= " + std::to_string(min_value));
     return x;
 }
 
@@ -120,8 +114,7 @@ std::string JsonReader::string(const nlohmann::json& obj, const std::string& pat
                                const std::vector<std::string>& choices) {
     const std::string p = path + "/" + key;
     std::string options;
-    for (const auto& c : choices)
-        options += (options.empty() ? "" : ", ") + ("\"" + c + "\"");
+    for (const auto& c : choices) options += (options.empty() ? "" : ", ") + ("\"" + c + "\"");
     if (!obj.is_object() || !obj.contains(key)) {
         if (!fallback) {
             error(p, choices.empty() ? "missing (a string is required)"
@@ -143,8 +136,7 @@ std::string JsonReader::string(const nlohmann::json& obj, const std::string& pat
 
 bool JsonReader::boolean(const nlohmann::json& obj, const std::string& path, const std::string& key,
                          bool fallback) {
-    if (!obj.is_object() || !obj.contains(key))
-        return fallback;
+    if (!obj.is_object() || !obj.contains(key)) return fallback;
     const auto& v = obj.at(key);
     if (!v.is_boolean()) {
         error(path + "/" + key, v, "must be true or false");
@@ -161,8 +153,7 @@ std::function<std::string(double)> non_negative(const std::string& unit) {
 }
 std::function<std::string(double)> in_range(double lo, double hi, const std::string& unit) {
     return [=](double x) {
-        if (x >= lo && x <= hi)
-            return std::string();
+        if (x >= lo && x <= hi) return std::string();
         std::ostringstream s;
         s << "must be in [" << lo << ", " << hi << "]";
         return with_unit(s.str(), unit);

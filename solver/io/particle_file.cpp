@@ -14,8 +14,7 @@ namespace gouge {
 
 void read_particle_file(const std::string& path, Particles& p) {
     std::ifstream in(path);
-    if (!in)
-        throw ConfigError(path + ": cannot open the particle file");
+    if (!in) throw ConfigError(path + ": cannot open the particle file");
     struct Row {
         Id id;
         double c[11];
@@ -29,12 +28,10 @@ void read_particle_file(const std::string& path, Particles& p) {
     while (std::getline(in, line)) {
         ++lineno;
         const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#')
-            continue;
+        if (first == std::string::npos || line[first] == '#') continue;
         std::istringstream ss(line);
         std::vector<std::string> tok;
-        for (std::string t; ss >> t;)
-            tok.push_back(t);
+        for (std::string t; ss >> t;) tok.push_back(t);
         const std::string where = path + ":" + std::to_string(lineno) + ": ";
         if (tok.size() != 6 && tok.size() != 12)
             throw ConfigError(where +
@@ -45,18 +42,15 @@ void read_particle_file(const std::string& path, Particles& p) {
         try {
             size_t used = 0;
             r.id = std::stoll(tok[0], &used);
-            if (used != tok[0].size())
-                throw std::invalid_argument("id");
+            if (used != tok[0].size()) throw std::invalid_argument("id");
         } catch (const std::exception&) {
             throw ConfigError(where + "id '" + tok[0] + "' must be an integer");
         }
-        if (!seen.insert(r.id).second)
-            throw ConfigError(where + "id " + tok[0] + " appears twice");
+        if (!seen.insert(r.id).second) throw ConfigError(where + "id " + tok[0] + " appears twice");
         const char* names[] = {"x", "y", "z", "radius", "", "vx", "vy", "vz", "wx", "wy", "wz"};
         r.ncols = static_cast<int>(tok.size());
         for (int c = 1; c < r.ncols; ++c) {
-            if (c == 5)
-                continue;
+            if (c == 5) continue;
             try {
                 size_t used = 0;
                 r.c[c - 1] = std::stod(tok[c], &used);
@@ -67,15 +61,13 @@ void read_particle_file(const std::string& path, Particles& p) {
                                   "' must be a finite number");
             }
         }
-        if (!(r.c[3] > 0))
-            throw ConfigError(where + "radius = " + tok[4] + " must be > 0 (L0)");
+        if (!(r.c[3] > 0)) throw ConfigError(where + "radius = " + tok[4] + " must be > 0 (L0)");
         std::optional<Group> g = group_from_name(tok[5]);
         if (!g) {
             try {
                 size_t used = 0;
                 const int code = std::stoi(tok[5], &used);
-                if (used == tok[5].size())
-                    g = group_from_code(code);
+                if (used == tok[5].size()) g = group_from_code(code);
             } catch (const std::exception&) {
             }
         }
@@ -86,8 +78,7 @@ void read_particle_file(const std::string& path, Particles& p) {
         r.g = *g;
         rows.push_back(r);
     }
-    if (rows.empty())
-        throw ConfigError(path + ": no particles in the file");
+    if (rows.empty()) throw ConfigError(path + ": no particles in the file");
     p.resize(static_cast<Index>(rows.size()));
     for (Index i = 0; i < p.size(); ++i) {
         const Row& r = rows[i];
@@ -106,21 +97,17 @@ void write_particle_file(const std::string& path, const Particles& p) {
     const std::string tmp = path + ".tmp";
     {
         std::ofstream out(tmp);
-        if (!out)
-            throw IoError(path + ": cannot write the particle file");
+        if (!out) throw IoError(path + ": cannot write the particle file");
         out << "# id x y z radius group vx vy vz wx wy wz\n";
         out << std::setprecision(17);
         for (Index i = 0; i < p.size(); ++i) {
             out << p.id[i] << ' ' << p.x(0, i) << ' ' << p.x(1, i) << ' ' << p.x(2, i) << ' '
                 << p.radius[i] << ' ' << group_name(p.group[i]);
-            for (int a = 0; a < 3; ++a)
-                out << ' ' << p.v(a, i);
-            for (int a = 0; a < 3; ++a)
-                out << ' ' << p.w(a, i);
+            for (int a = 0; a < 3; ++a) out << ' ' << p.v(a, i);
+            for (int a = 0; a < 3; ++a) out << ' ' << p.w(a, i);
             out << '\n';
         }
-        if (!out)
-            throw IoError(path + ": write failed");
+        if (!out) throw IoError(path + ": write failed");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw IoError(path + ": cannot rename the temporary file into place");

@@ -45,8 +45,7 @@ constexpr size_t motion_width = 17;
 
 void pack_motion(const AxisMotion& m, double* o) {
     o[0] = m.ramp ? 1 : 0;
-    if (m.ramp)
-        o[1] = m.ramp->v0, o[2] = m.ramp->t_start, o[3] = m.ramp->ramp_time;
+    if (m.ramp) o[1] = m.ramp->v0, o[2] = m.ramp->t_start, o[3] = m.ramp->ramp_time;
     o[4] = m.vibration ? 1 : 0;
     if (m.vibration) {
         o[5] = m.vibration->amplitude, o[6] = m.vibration->frequency, o[7] = m.vibration->tau;
@@ -61,12 +60,9 @@ void pack_motion(const AxisMotion& m, double* o) {
 
 AxisMotion unpack_motion(const double* o) {
     AxisMotion m;
-    if (o[0] != 0)
-        m.ramp = VelocityRamp{o[1], o[2], o[3]};
-    if (o[4] != 0)
-        m.vibration = Vibration{o[5], o[6], o[7], o[8], o[9]};
-    if (o[10] != 0)
-        m.servo = Servo{o[11], o[12], o[13], o[14], o[15], o[16]};
+    if (o[0] != 0) m.ramp = VelocityRamp{o[1], o[2], o[3]};
+    if (o[4] != 0) m.vibration = Vibration{o[5], o[6], o[7], o[8], o[9]};
+    if (o[10] != 0) m.servo = Servo{o[11], o[12], o[13], o[14], o[15], o[16]};
     return m;
 }
 
@@ -75,19 +71,16 @@ void scalar(const h5::File& f, const std::string& path, double v) {
 }
 double scalar(const h5::File& f, const std::string& path) {
     const auto v = h5::read_double(f, path);
-    if (v.size() != 1)
-        throw CorruptFileError(f.path() + ": " + path + " must hold one value");
+    if (v.size() != 1) throw CorruptFileError(f.path() + ": " + path + " must hold one value");
     return v[0];
 }
 
 void fsync_path(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0)
-        throw IoError(path + ": cannot reopen to sync");
+    if (fd < 0) throw IoError(path + ": cannot reopen to sync");
     const int rc = ::fsync(fd);
     ::close(fd);
-    if (rc != 0)
-        throw IoError(path + ": fsync failed");
+    if (rc != 0) throw IoError(path + ": fsync failed");
 }
 
 }  // namespace
@@ -124,15 +117,13 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         scalar(f, "/run/bottom_set", sim.observe.bottom_set);
         scalar(f, "/run/area", sim.observe.area);
         std::vector<double> windows;
-        for (const auto& [a, b] : sim.dense_windows)
-            windows.push_back(a), windows.push_back(b);
+        for (const auto& [a, b] : sim.dense_windows) windows.push_back(a), windows.push_back(b);
         h5::write(f, "/run/dense_windows", windows.data(), sim.dense_windows.size(), 2);
 
         h5::make_group(f, "/state");
         h5::write(f, "/state/id", p.id.data(), n);
         std::vector<std::int32_t> groups(n);
-        for (size_t i = 0; i < n; ++i)
-            groups[i] = group_code(p.group[i]);
+        for (size_t i = 0; i < n; ++i) groups[i] = group_code(p.group[i]);
         h5::write(f, "/state/group", groups.data(), n);
         h5::write(f, "/state/radius", p.radius.data(), n);
         h5::write(f, "/state/mass", p.mass.data(), n);
@@ -165,8 +156,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         const Bonds& b = sim.bonds;
         h5::make_group(f, "/bonds");
         std::vector<Id> bi(b.size()), bj(b.size());
-        for (Index k = 0; k < b.size(); ++k)
-            bi[k] = p.id[b.i[k]], bj[k] = p.id[b.j[k]];
+        for (Index k = 0; k < b.size(); ++k) bi[k] = p.id[b.i[k]], bj[k] = p.id[b.j[k]];
         h5::write(f, "/bonds/i", bi.data(), bi.size());
         h5::write(f, "/bonds/j", bj.data(), bj.size());
         h5::write(f, "/bonds/r0", b.r0.data(), b.r0.size());
@@ -183,8 +173,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         for (Index i = 0; i < p.size(); ++i) {
             for (Index k = pl.owner_begin(i); k < pl.owner_end(i); ++k) {
                 const ShearHistory& h = pl.history[k];
-                if (h.spring.isZero(0.0) && !h.sliding)
-                    continue;
+                if (h.spring.isZero(0.0) && !h.sliding) continue;
                 owner.push_back(p.id[i]);
                 partner.push_back(p.id[pl.partner[k]]);
                 spring.insert(spring.end(), {h.spring[0], h.spring[1], h.spring[2]});
@@ -206,13 +195,11 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
             h5::make_group(f, g);
             h5::attr(f, g, "name", bs.name);
             std::vector<Id> ids;
-            for (Index i : bs.members)
-                ids.push_back(p.id[i]);
+            for (Index i : bs.members) ids.push_back(p.id[i]);
             h5::write(f, g + "/members", ids.data(), ids.size());
             h5::write(f, g + "/x0", bs.x0.data(), ids.size(), 3);
             double motion[3 * motion_width] = {};
-            for (int a = 0; a < 3; ++a)
-                pack_motion(bs.axis[a], motion + a * motion_width);
+            for (int a = 0; a < 3; ++a) pack_motion(bs.axis[a], motion + a * motion_width);
             h5::write(f, g + "/motion", motion, 3, motion_width);
         }
         h5::write_string(f, "/boundary/names", set_names.dump());
@@ -284,8 +271,7 @@ RestoredRun read_run_file(const std::string& path) {
     std::unordered_map<Id, Index> index_of;
     for (Index i = 0; i < n; ++i) {
         const auto g = group_from_code(groups[i]);
-        if (!g)
-            throw CorruptFileError(path + ": /state/group holds an unknown group code");
+        if (!g) throw CorruptFileError(path + ": /state/group holds an unknown group code");
         p.group[i] = *g;
         index_of[p.id[i]] = i;
     }
@@ -345,19 +331,16 @@ RestoredRun read_run_file(const std::string& path) {
     sim.bonds.index(n);
 
     const json set_names = json::parse(h5::read_string(f, "/boundary/names"), nullptr, false);
-    if (!set_names.is_array())
-        throw CorruptFileError(path + ": /boundary/names is not a list");
+    if (!set_names.is_array()) throw CorruptFileError(path + ": /boundary/names is not a list");
     for (size_t s = 0; s < set_names.size(); ++s) {
         const std::string g = "/boundary/" + std::to_string(s);
         BoundarySet bs;
         bs.name = set_names[s].get<std::string>();
-        for (Id id : h5::read_int64(f, g + "/members"))
-            bs.members.push_back(index(id));
+        for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
         mat((g + "/x0").c_str(), bs.x0, static_cast<Index>(bs.members.size()));
         const auto motion = h5::read_double(f, g + "/motion");
         need(motion.size(), 3 * motion_width, (g + "/motion").c_str());
-        for (int a = 0; a < 3; ++a)
-            bs.axis[a] = unpack_motion(motion.data() + a * motion_width);
+        for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * motion_width);
         sim.sets.push_back(std::move(bs));
     }
 

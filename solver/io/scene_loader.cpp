@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 #include "io/drive_reader.hpp"
 #include "io/json_reader.hpp"
+#include "io/material_reader.hpp"
 #include "io/particle_file.hpp"
 #include "scene/sheared_layer.hpp"
 
@@ -22,8 +23,7 @@ namespace {
 
 std::string read_text(const std::string& path) {
     std::ifstream in(path);
-    if (!in)
-        throw ConfigError(path + ": cannot open the scene file");
+    if (!in) throw ConfigError(path + ": cannot open the scene file");
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -35,8 +35,47 @@ int axis_of(const std::string& a) {
 
 void read_particles(JsonReader& r, const json& doc, const std::string& folder, Particles& p) {
     const json& src = doc.contains("particles") ? doc.at("particles") : json();
-    if (!r.object(src, "/particles", {"file", "inline"}))
+    if (!r.object(src, "/particles", {"file", "inline", "generate"})) return;
+    if (src.contains("generate")) {
+        const json& g = src.at("generate");
+        const std::string gp = "/particles/generate";
+        if (!r.object(g, gp,
+                      {"seed", "lx", "lz", "hcp_sheets", "roughness_thickness", "roughness_radii",
+                       "gouge_thickness", "gouge_radii", "bond_tolerance", "max_failures"}))
+            return;
+        ShearedLayerSpec spec;
+        spec.seed = static_cast<std::uint64_t>(r.integer(g, gp, "seed", 1, 0));
+        spec.lx = r.number(g, gp, "lx", spec.lx, positive("L0"));
+        spec.lz = r.number(g, gp, "lz", spec.lz, positive("L0"));
+        spec.hcp_sheets = static_cast<int>(r.integer(g, gp, "hcp_sheets", 3, 1));
+        spec.roughness_thickness =
+            r.number(g, gp, "roughness_thickness", spec.roughness_thickness, non_negative("L0"));
+        spec.gouge_thickness =
+            r.number(g, gp, "gouge_thickness", spec.gouge_thickness, positive("L0"));
+        spec.bond_tolerance =
+            r.number(g, gp, "bond_tolerance", spec.bond_tolerance, in_range(0, 0.5));
+        spec.max_failures = static_cast<int>(r.integer(g, gp, "max_failures", 3000, 10));
+        auto range = [&](const char* key, double& lo, double& hi) {
+            if (!g.contains(key)) return;
+            const json& v = g.at(key);
+            if (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number() &&
+                v[0].get<double>() > 0 && v[0].get<double>() <= v[1].get<double>()) {
+                lo = v[0];
+                hi = v[1];
+            } else {
+                r.error(gp + "/" + key, v, "must be [rmin, rmax] with 0 < rmin <= rmax (L0)");
+            }
+        };
+        range("roughness_radii", spec.roughness_rmin, spec.roughness_rmax);
+        range("gouge_radii", spec.gouge_rmin, spec.gouge_rmax);
+        if (!r.ok()) return;
+        try {
+            p = generate_sheared_layer(spec, nullptr);
+        } catch (const ConfigError& e) {
+            r.error(gp, e.what());
+        }
         return;
+    }
     if (src.contains("inline")) {
         // Rows [id, x, y, z, radius, group] or [..., vx, vy, vz, wx, wy, wz]; group as code.
         const json& rows = src.at("inline");
@@ -68,37 +107,14 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder, P
                 p.w.col(i) = Vec3(row[9], row[10], row[11]);
             }
         }
-        if (src.contains("file"))
-            r.error("/particles", "give either file or inline, not both");
+        if (src.contains("file")) r.error("/particles", "give either file or inline, not both");
         return;
     }
     const std::string file = r.string(src, "/particles", "file", std::nullopt);
-    if (file.empty())
-        return;
+    if (file.empty()) return;
     fs::path fp(file);
-    if (fp.is_relative())
-        fp = fs::path(folder) / fp;
+    if (fp.is_relative()) fp = fs::path(folder) / fp;
     read_particle_file(fp.string(), p);
-}
-
-HookeCundallStrack read_material(JsonReader& r, const json& m, const std::string& path,
-                                 std::string& law) {
-    law = r.string(m, path, "law", std::nullopt, {"hooke_cundall_strack", "elastic_repulsion"});
-    HookeCundallStrack h;
-    if (law == "elastic_repulsion") {
-        r.object(m, path, {"between", "law", "k"});
-        h.kn = r.number(m, path, "k", std::nullopt, positive("M0/t0^2"));
-    } else {
-        r.object(m, path, {"between", "law", "kn", "ks", "mu_static", "mu_dynamic"});
-        h.kn = r.number(m, path, "kn", std::nullopt, positive("M0/t0^2"));
-        h.ks = r.number(m, path, "ks", std::nullopt, non_negative("M0/t0^2"));
-        h.mu_static = r.number(m, path, "mu_static", std::nullopt, non_negative());
-        h.mu_dynamic = r.number(m, path, "mu_dynamic", std::nullopt, non_negative());
-        if (h.mu_dynamic > h.mu_static)
-            r.error(path + "/mu_dynamic", m.at("mu_dynamic"),
-                    "must be <= mu_static (" + std::to_string(h.mu_static) + ")");
-    }
-    return h;
 }
 
 }  // namespace
@@ -137,26 +153,22 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     double lz = 0.0;
     if (doc.contains("walls")) {
         const json& walls = doc.at("walls");
-        if (!walls.is_array())
-            r.error("/walls", walls, "must be an array of walls");
+        if (!walls.is_array()) r.error("/walls", walls, "must be an array of walls");
         std::vector<double> zs;
         for (size_t k = 0; walls.is_array() && k < walls.size(); ++k) {
             const std::string wp = "/walls/" + std::to_string(k);
             const json& w = walls[k];
-            if (!r.object(w, wp, {"axis", "position", "side", "stiffness"}))
-                continue;
+            if (!r.object(w, wp, {"axis", "position", "side", "stiffness"})) continue;
             ElasticWall ew;
             ew.axis = static_cast<std::uint8_t>(
                 axis_of(r.string(w, wp, "axis", std::nullopt, {"x", "y", "z"})));
             ew.position = r.number(w, wp, "position", std::nullopt);
             ew.side = r.string(w, wp, "side", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
             ew.k = r.number(w, wp, "stiffness", std::nullopt, positive("M0/t0^2"));
-            if (ew.axis == 2)
-                zs.push_back(ew.position);
+            if (ew.axis == 2) zs.push_back(ew.position);
             sim.ff.walls.push_back(ew);
         }
-        if (zs.size() == 2)
-            lz = std::abs(zs[1] - zs[0]);
+        if (zs.size() == 2) lz = std::abs(zs[1] - zs[0]);
     }
     sim.ff.scaling = r.string(doc, "", "stiffness_scaling", "none", {"none", "radius"}) == "radius"
                          ? StiffnessScaling::radius
@@ -165,40 +177,9 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
 
     // Materials: every pair of kinds present in the scene needs one.
     std::set<int> kinds;
-    for (const Group& g : p.group)
-        kinds.insert(static_cast<int>(g.kind));
-    std::set<int> have;
-    const json materials = doc.value("materials", json::array());
-    if (!materials.is_array())
-        r.error("/materials", materials, "must be an array");
-    for (size_t k = 0; materials.is_array() && k < materials.size(); ++k) {
-        const std::string mp = "/materials/" + std::to_string(k);
-        const json& m = materials[k];
-        if (!m.is_object()) {
-            r.error(mp, m, "must be an object");
-            continue;
-        }
-        const json between = m.value("between", json());
-        std::optional<Kind> a, b;
-        if (between.is_array() && between.size() == 2 && between[0].is_string() &&
-            between[1].is_string()) {
-            a = kind_from_name(between[0].get<std::string>());
-            b = kind_from_name(between[1].get<std::string>());
-        }
-        if (!a || !b) {
-            r.error(mp + "/between", between,
-                    "must be two kinds from \"gouge\", \"hcp\", \"roughness\"");
-            continue;
-        }
-        std::string law;
-        const HookeCundallStrack h = read_material(r, m, mp, law);
-        const int row = material_row(*a, *b);
-        if (have.count(row))
-            r.error(mp + "/between", between, "this pair of kinds already has a material");
-        have.insert(row);
-        have.insert(material_row(*b, *a));
-        sim.ff.set_material(*a, *b, h, law);
-    }
+    for (const Group& g : p.group) kinds.insert(static_cast<int>(g.kind));
+    std::set<int> have =
+        read_materials(r, doc.value("materials", json::array()), "/materials", sim.ff);
     for (int a : kinds)
         for (int b : kinds)
             if (a <= b && !have.count(material_row(static_cast<Kind>(a), static_cast<Kind>(b))))
@@ -214,8 +195,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             const double tol = r.number(b, "/bonds", "tolerance", std::nullopt,
                                         in_range(0.0, 0.5, "fraction of ri + rj"));
             const double kr = r.number(b, "/bonds", "stiffness", std::nullopt, positive("M0/t0^2"));
-            if (r.ok())
-                sim.bonds = make_bonds(p, sim.box, tol, kr);
+            if (r.ok()) sim.bonds = make_bonds(p, sim.box, tol, kr);
         }
     }
 
@@ -240,8 +220,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         sim.dt = r.number(run, "/run", "dt", 1.5e-5, positive("t0"));
         const std::string integ = r.string(run, "/run", "integrator", "symplectic_euler",
                                            {"symplectic_euler", "velocity_verlet"});
-        if (auto i = integrator_from_name(integ))
-            sim.integrator = *i;
+        if (auto i = integrator_from_name(integ)) sim.integrator = *i;
         sim.sample_every = r.integer(run, "/run", "sample_every", 100, 1);
         sim.skin = r.number(run, "/run", "skin", 0.1, positive("L0"));
         out.dt_safety = r.number(run, "/run", "dt_safety", 0.5, in_range(1e-3, 2.0));
@@ -259,8 +238,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             for (size_t k = 0; good && k < dw.size(); ++k) {
                 good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
                        dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
-                if (good)
-                    sim.dense_windows.emplace_back(dw[k][0], dw[k][1]);
+                if (good) sim.dense_windows.emplace_back(dw[k][0], dw[k][1]);
             }
             if (!good)
                 r.error("/run/dense_windows", dw, "must be a list of [begin, end] times (t0)");
@@ -282,18 +260,15 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
 
     // Boundary sets.
     const json sets = doc.value("boundary_sets", json::array());
-    if (!sets.is_array())
-        r.error("/boundary_sets", sets, "must be an array");
+    if (!sets.is_array()) r.error("/boundary_sets", sets, "must be an array");
     std::vector<bool> taken(p.size(), false);
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "select", "x", "y", "z"}))
-            continue;
+        if (!r.object(s, sp, {"name", "select", "x", "y", "z"})) continue;
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
-        if (sim.set_index(bs.name) >= 0)
-            r.error(sp + "/name", s.at("name"), "must be unique");
+        if (sim.set_index(bs.name) >= 0) r.error(sp + "/name", s.at("name"), "must be unique");
         const json sel = s.value("select", json::object());
         const std::string selp = sp + "/select";
         if (r.object(sel, selp, {"groups", "y_min", "y_max", "ids", "outermost"})) {
@@ -320,12 +295,9 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                     r.error(selp + "/ids", id, "must be particle ids (integers)");
             }
             for (Index i = 0; i < p.size(); ++i) {
-                if (by_group && !codes.count(group_code(p.group[i])))
-                    continue;
-                if (p.x(1, i) < ymin || p.x(1, i) > ymax)
-                    continue;
-                if (by_id && !ids.count(p.id[i]))
-                    continue;
+                if (by_group && !codes.count(group_code(p.group[i]))) continue;
+                if (p.x(1, i) < ymin || p.x(1, i) > ymax) continue;
+                if (by_id && !ids.count(p.id[i])) continue;
                 if (taken[i]) {
                     r.error(selp, "particle id " + std::to_string(p.id[i]) +
                                       " is already in another boundary set");
@@ -334,11 +306,9 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                 taken[i] = true;
                 bs.members.push_back(i);
             }
-            if (bs.members.empty() && r.ok())
-                r.error(selp, sel, "selects no particle");
+            if (bs.members.empty() && r.ok()) r.error(selp, sel, "selects no particle");
         }
-        for (int a = 0; a < 3; ++a)
-            read_motion(r, s, sp, a, bs.axis[a], area, 0.0);
+        for (int a = 0; a < 3; ++a) read_motion(r, s, sp, a, bs.axis[a], area, 0.0);
         sim.sets.push_back(std::move(bs));
     }
     if (out.settle && stress_set.empty())
@@ -354,15 +324,13 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             r.error("/observe/bottom_set", obs.at("bottom_set"), "must name a boundary set");
     }
     r.finish();
-    for (BoundarySet& bs : sim.sets)
-        attach(bs, p);
+    for (BoundarySet& bs : sim.sets) attach(bs, p);
     return out;
 }
 
 void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin) {
     const StabilityEstimate est = sim.stability();
-    if (!(sim.dt > dt_safety * est.critical_dt))
-        return;
+    if (!(sim.dt > dt_safety * est.critical_dt)) return;
     std::ostringstream msg;
     msg << origin << ": /run/dt = " << sim.dt << ": must be <= " << dt_safety * est.critical_dt
         << " (dt_safety " << dt_safety << " x critical step " << est.critical_dt

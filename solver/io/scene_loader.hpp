@@ -15,9 +15,9 @@ namespace gouge {
 
 struct LoadedScene {
     Simulation sim;
-    nlohmann::json scene;    // the scene as given (particles inlined), kept in run files
-    std::int64_t steps = 0;  // steps the scene asks for (run.steps or run.until)
-    double dt_safety = 0.5;  // refuse dt > dt_safety * critical dt unless forced
+    nlohmann::json scene;              // the scene as given (particles inlined), kept in run files
+    std::int64_t steps = 0;            // steps the scene asks for (run.steps or run.until)
+    double dt_safety = 0.5;            // refuse dt > dt_safety * critical dt unless forced
     std::optional<SettleRule> settle;  // run.settle: stop once consolidated
 };
 

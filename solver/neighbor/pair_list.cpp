@@ -10,8 +10,7 @@
 namespace gouge {
 
 bool PairExclusions::excluded(Index i, Index j) const {
-    if (start.empty())
-        return false;
+    if (start.empty()) return false;
     const auto b = partner.begin() + start[i];
     const auto e = partner.begin() + start[i + 1];
     return std::binary_search(b, e, j);
@@ -79,8 +78,7 @@ CellGrid make_grid(const Particles& p, const Mat3X& x, const Box& box, double cu
     std::partial_sum(count.begin(), count.end(), count.begin());
     g.cell_start = count;
     g.cell_items.resize(n);
-    for (Index i = 0; i < n; ++i)
-        g.cell_items[count[cell_of[i]]++] = i;
+    for (Index i = 0; i < n; ++i) g.cell_items[count[cell_of[i]]++] = i;
     return g;
 }
 
@@ -112,12 +110,10 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
         const int cx = g.coord(0, x(0, i)), cy = g.coord(1, x(1, i)), cz = g.coord(2, x(2, i));
         for (int dz = -1; dz <= 1; ++dz) {
             const int z = cz + dz;
-            if (z < 0 || z >= g.nz)
-                continue;
+            if (z < 0 || z >= g.nz) continue;
             for (int dy = -1; dy <= 1; ++dy) {
                 const int y = cy + dy;
-                if (y < 0 || y >= g.ny)
-                    continue;
+                if (y < 0 || y >= g.ny) continue;
                 for (int dx = -1; dx <= 1; ++dx) {
                     int xc = cx + dx;
                     if (g.periodic_x) {
@@ -128,19 +124,15 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
                     const int c = g.flat(xc, y, z);
                     for (Index k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
                         const Index j = g.cell_items[k];
-                        if (j <= i)
-                            continue;
+                        if (j <= i) continue;
                         double ddx = x(0, j) - x(0, i);
                         double shift = 0.0;
-                        if (g.periodic_x)
-                            shift = -box.lx * std::round(ddx / box.lx);
+                        if (g.periodic_x) shift = -box.lx * std::round(ddx / box.lx);
                         ddx += shift;
                         const double ddy = x(1, j) - x(1, i), ddz = x(2, j) - x(2, i);
                         const double reach = p.radius[i] + p.radius[j] + skin;
-                        if (ddx * ddx + ddy * ddy + ddz * ddz >= reach * reach)
-                            continue;
-                        if (exclusions.excluded(i, j))
-                            continue;
+                        if (ddx * ddx + ddy * ddy + ddz * ddz >= reach * reach) continue;
+                        if (exclusions.excluded(i, j)) continue;
                         found.emplace_back(j, shift);
                     }
                 }
@@ -160,8 +152,7 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
             count[i] = static_cast<Index>(found.size());
         }
     }
-    for (Index i = 0; i < n; ++i)
-        out.start[i + 1] = out.start[i] + count[i];
+    for (Index i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + count[i];
     const Index pairs = out.start[n];
     out.partner.resize(pairs);
     out.shift_x.resize(pairs);
@@ -183,8 +174,7 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
                     const auto b = old.partner.begin() + old.start[i];
                     const auto e = old.partner.begin() + old.start[i + 1];
                     const auto it = std::lower_bound(b, e, j);
-                    if (it != e && *it == j)
-                        out.history[k] = old.history[it - old.partner.begin()];
+                    if (it != e && *it == j) out.history[k] = old.history[it - old.partner.begin()];
                 }
                 ++k;
             }
@@ -193,25 +183,21 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
 
     // Reverse index: for each particle, the pairs in which it is the partner, ascending.
     out.reverse_start.assign(n + 1, 0);
-    for (Index k = 0; k < pairs; ++k)
-        ++out.reverse_start[out.partner[k] + 1];
+    for (Index k = 0; k < pairs; ++k) ++out.reverse_start[out.partner[k] + 1];
     std::partial_sum(out.reverse_start.begin(), out.reverse_start.end(), out.reverse_start.begin());
     out.reverse_pair.resize(pairs);
     std::vector<Index> fill(out.reverse_start.begin(), out.reverse_start.end() - 1);
-    for (Index k = 0; k < pairs; ++k)
-        out.reverse_pair[fill[out.partner[k]]++] = k;
+    for (Index k = 0; k < pairs; ++k) out.reverse_pair[fill[out.partner[k]]++] = k;
 }
 
 bool needs_rebuild(const PairList& list, const Mat3X& x) {
-    if (list.x_at_build.cols() != x.cols())
-        return true;
+    if (list.x_at_build.cols() != x.cols()) return true;
     const double limit = 0.25 * list.skin * list.skin;
     const Index n = static_cast<Index>(x.cols());
     bool rebuild = false;
 #pragma omp parallel for schedule(static) reduction(|| : rebuild)
     for (Index i = 0; i < n; ++i) {
-        if ((x.col(i) - list.x_at_build.col(i)).squaredNorm() > limit)
-            rebuild = true;
+        if ((x.col(i) - list.x_at_build.col(i)).squaredNorm() > limit) rebuild = true;
     }
     return rebuild;
 }

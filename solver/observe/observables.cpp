@@ -24,8 +24,7 @@ std::vector<std::string> observable_names() {
 double gouge_kinetic_energy(const Particles& p) {
     double k = 0.0;
     for (Index i = 0; i < p.size(); ++i) {
-        if (p.group[i].kind != Kind::gouge)
-            continue;
+        if (p.group[i].kind != Kind::gouge) continue;
         k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
              0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
     }
@@ -35,8 +34,7 @@ double gouge_kinetic_energy(const Particles& p) {
 double free_kinetic_energy(const Particles& p) {
     double k = 0.0;
     for (Index i = 0; i < p.size(); ++i) {
-        if (p.inv_mass[i] == 0.0)
-            continue;
+        if (p.inv_mass[i] == 0.0) continue;
         k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
              0.5 * p.inertia(i) * p.w.col(i).squaredNorm() * (p.inv_inertia[i] > 0 ? 1 : 0);
     }
@@ -54,8 +52,7 @@ double elastic_energy(const Particles& p, const ForceField& ff, const Bonds& bon
             d[0] += pairs.shift_x[k];
             const double sum = p.radius[i] + p.radius[j];
             const double delta = sum - d.norm();
-            if (delta <= 0)
-                continue;
+            if (delta <= 0) continue;
             const double kn = ff.material[pairs.material[k]].kn * (radius ? sum / 4.0 : 1.0);
             e += 0.5 * kn * delta * delta;
         }
@@ -101,11 +98,9 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
             const bool gi = p.group[i].kind == Kind::gouge;
             for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
                 const PairState s = ws.pair_state[k];
-                if (s == PairState::apart)
-                    continue;
+                if (s == PairState::apart) continue;
                 contacts += 1;
-                if (!gi && p.group[pairs.partner[k]].kind != Kind::gouge)
-                    continue;
+                if (!gi && p.group[pairs.partner[k]].kind != Kind::gouge) continue;
                 if (s == PairState::slipping)
                     slipping += 1;
                 else

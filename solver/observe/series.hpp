@@ -18,19 +18,16 @@ struct Series {
 
     size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
     void append(const std::vector<double>& row) {
-        for (size_t c = 0; c < columns.size(); ++c)
-            columns[c].push_back(row[c]);
+        for (size_t c = 0; c < columns.size(); ++c) columns[c].push_back(row[c]);
     }
     const std::vector<double>& column(const std::string& name) const {
         for (size_t c = 0; c < names.size(); ++c)
-            if (names[c] == name)
-                return columns[c];
+            if (names[c] == name) return columns[c];
         throw ConfigError("series has no column '" + name + "'");
     }
     // Keeps the rows with index < n (used when a restart continues a stored series).
     void truncate(size_t n) {
-        for (auto& c : columns)
-            c.resize(std::min(n, c.size()));
+        for (auto& c : columns) c.resize(std::min(n, c.size()));
     }
 };
 

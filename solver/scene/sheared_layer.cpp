@@ -29,8 +29,7 @@ void hcp_sheets(const ShearedLayerSpec& s, const std::vector<double>& sheet_y, b
         const double x_shift = b ? 1.0 : 0.0, z_shift = b ? row_dz / 3.0 : 0.0;
         for (int row = 0;; ++row) {
             const double z = 1.0 + row * row_dz + z_shift;
-            if (z + 1.0 > s.lz + 1e-9)
-                break;
+            if (z + 1.0 > s.lz + 1e-9) break;
             const double row_x = (row % 2 == 1 ? 1.0 : 0.0) + x_shift;
             for (int i = 0; i < per_row; ++i) {
                 double x = row_x + 2.0 * i;
@@ -43,8 +42,7 @@ void hcp_sheets(const ShearedLayerSpec& s, const std::vector<double>& sheet_y, b
 
 SphereSet as_set(const std::vector<Placed>& placed) {
     SphereSet s;
-    for (const Placed& p : placed)
-        s.x.push_back(p.x), s.r.push_back(p.r);
+    for (const Placed& p : placed) s.x.push_back(p.x), s.r.push_back(p.r);
     return s;
 }
 
@@ -55,17 +53,14 @@ SizeDistribution size_distribution(const std::string& name, const std::vector<do
     SizeDistribution d;
     d.name = name;
     d.count = radii.size();
-    if (radii.empty())
-        return d;
+    if (radii.empty()) return d;
     d.rmin = *std::min_element(radii.begin(), radii.end());
     d.rmax = *std::max_element(radii.begin(), radii.end());
     double sum = 0;
-    for (double r : radii)
-        sum += r;
+    for (double r : radii) sum += r;
     d.mean = sum / radii.size();
     d.counts.assign(bins, 0);
-    for (int b = 0; b <= bins; ++b)
-        d.edges.push_back(lo + (hi - lo) * b / bins);
+    for (int b = 0; b <= bins; ++b) d.edges.push_back(lo + (hi - lo) * b / bins);
     for (double r : radii) {
         const int b = std::clamp(static_cast<int>((r - lo) / (hi - lo) * bins), 0, bins - 1);
         ++d.counts[b];
@@ -152,8 +147,7 @@ Particles generate_sheared_layer(const ShearedLayerSpec& s, ShearedLayerReport* 
             tmp.x.col(i) = all[i].x, tmp.radius[i] = all[i].r, tmp.group[i] = all[i].g;
         const Bonds bonds = make_bonds(tmp, Box{true, s.lx}, s.bond_tolerance, 1.0);
         std::vector<int> count(all.size(), 0);
-        for (Index b = 0; b < bonds.size(); ++b)
-            ++count[bonds.i[b]], ++count[bonds.j[b]];
+        for (Index b = 0; b < bonds.size(); ++b) ++count[bonds.i[b]], ++count[bonds.j[b]];
         std::vector<Placed> kept;
         for (size_t i = 0; i < all.size(); ++i) {
             const Placed& q = all[i];
@@ -184,15 +178,13 @@ Particles generate_sheared_layer(const ShearedLayerSpec& s, ShearedLayerReport* 
     if (report) {
         report->hcp = hcp;
         report->roughness = 0;
-        for (const Placed& q : all)
-            report->roughness += q.g.kind == Kind::roughness ? 1 : 0;
+        for (const Placed& q : all) report->roughness += q.g.kind == Kind::roughness ? 1 : 0;
         report->roughness_pruned = pruned;
         report->gouge = g.size();
         std::vector<double> rr, gr;
         double gouge_volume = 0;
         for (const Placed& q : all) {
-            if (q.g.kind == Kind::roughness)
-                rr.push_back(q.r);
+            if (q.g.kind == Kind::roughness) rr.push_back(q.r);
             if (q.g.kind == Kind::gouge) {
                 gr.push_back(q.r);
                 gouge_volume += 4.0 / 3.0 * std::numbers::pi * q.r * q.r * q.r;

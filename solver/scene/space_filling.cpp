@@ -29,16 +29,13 @@ public:
         const int cx = ix(x[0]), cy = iy(x[1]), cz = iz(x[2]);
         for (int dz = -1; dz <= 1; ++dz) {
             const int z = cz + dz;
-            if (z < 0 || z >= nz_)
-                continue;
+            if (z < 0 || z >= nz_) continue;
             for (int dy = -1; dy <= 1; ++dy) {
                 const int y = cy + dy;
-                if (y < 0 || y >= ny_)
-                    continue;
+                if (y < 0 || y >= ny_) continue;
                 for (int dx = -1; dx <= (nx_ >= 3 ? 1 : nx_ - 2); ++dx) {
                     const int xc = ((cx + dx) % nx_ + nx_) % nx_;
-                    for (int k : cells_[flat(xc, y, z)])
-                        f(k);
+                    for (int k : cells_[flat(xc, y, z)]) f(k);
                 }
             }
         }
@@ -83,12 +80,10 @@ struct Packing {
                c[1] - radius >= reg.y_lo - eps && c[1] + radius <= reg.y_hi + eps;
     }
     bool fits(const Vec3& c, double radius) const {
-        if (!inside(c, radius))
-            return false;
+        if (!inside(c, radius)) return false;
         bool ok = true;
         grid.near(c, [&](int k) {
-            if (ok && delta(c, x[k]).norm() < radius + r[k] - eps)
-                ok = false;
+            if (ok && delta(c, x[k]).norm() < radius + r[k] - eps) ok = false;
         });
         return ok;
     }
@@ -99,8 +94,7 @@ struct Packing {
         const size_t n = std::min(count, cand.size());
         std::partial_sort(cand.begin(), cand.begin() + n, cand.end());
         std::vector<int> out;
-        for (size_t k = 0; k < n; ++k)
-            out.push_back(cand[k].second);
+        for (size_t k = 0; k < n; ++k) out.push_back(cand[k].second);
         return out;
     }
 };
@@ -110,22 +104,19 @@ int trilaterate(const Vec3& a, const Vec3& b, const Vec3& c, double ra, double r
                 std::array<Vec3, 2>& out) {
     const Vec3 ab = b - a, ac = c - a;
     const double d = ab.norm();
-    if (d < 1e-12)
-        return 0;
+    if (d < 1e-12) return 0;
     const Vec3 ex = ab / d;
     const double i = ex.dot(ac);
     Vec3 ey = ac - i * ex;
     const double ey_norm = ey.norm();
-    if (ey_norm < 1e-12)
-        return 0;
+    if (ey_norm < 1e-12) return 0;
     ey /= ey_norm;
     const Vec3 ez = ex.cross(ey);
     const double j = ey.dot(ac);
     const double px = (ra * ra - rb * rb + d * d) / (2 * d);
     const double py = (ra * ra - rc * rc + i * i + j * j) / (2 * j) - i / j * px;
     const double h2 = ra * ra - px * px - py * py;
-    if (h2 < 0)
-        return 0;
+    if (h2 < 0) return 0;
     const double h = std::sqrt(h2);
     out[0] = a + px * ex + py * ey + h * ez;
     out[1] = a + px * ex + py * ey - h * ez;
@@ -137,14 +128,12 @@ int bilaterate_in_plane(const Vec3& a, const Vec3& b, double zc, double ra, doub
                         std::array<Vec3, 2>& out) {
     const double ha2 = ra * ra - (a[2] - zc) * (a[2] - zc);
     const double hb2 = rb * rb - (b[2] - zc) * (b[2] - zc);
-    if (ha2 < 0 || hb2 < 0)
-        return 0;
+    if (ha2 < 0 || hb2 < 0) return 0;
     const double Ra = std::sqrt(ha2), Rb = std::sqrt(hb2);
     const Eigen::Vector2d pa(a[0], a[1]), pb(b[0], b[1]);
     const Eigen::Vector2d d = pb - pa;
     const double dist = d.norm();
-    if (dist < 1e-12 || dist > Ra + Rb || dist < std::abs(Ra - Rb))
-        return 0;
+    if (dist < 1e-12 || dist > Ra + Rb || dist < std::abs(Ra - Rb)) return 0;
     const double along = (Ra * Ra - Rb * Rb + dist * dist) / (2 * dist);
     const double h = std::sqrt(std::max(0.0, Ra * Ra - along * along));
     const Eigen::Vector2d base = pa + along * d / dist;
@@ -161,8 +150,7 @@ SphereSet insert_spheres(const SphereSet& fixed, const InsertionRegion& reg,
                          const InsertionOptions& opt) {
     // The grid spans the band plus one large sphere on either side (fixed neighbours).
     double fixed_rmax = 0;
-    for (double rr : fixed.r)
-        fixed_rmax = std::max(fixed_rmax, rr);
+    for (double rr : fixed.r) fixed_rmax = std::max(fixed_rmax, rr);
     const double cell = std::max(2 * reg.rmax, reg.rmax + fixed_rmax);
     Packing pk(reg, cell, reg.y_lo - 2 * cell, reg.y_hi + 2 * cell);
     for (size_t k = 0; k < fixed.size(); ++k) {
@@ -204,13 +192,11 @@ SphereSet insert_spheres(const SphereSet& fixed, const InsertionRegion& reg,
         return std::clamp(static_cast<int>((rad - reg.rmin) / (reg.rmax - reg.rmin) * bins), 0,
                           bins - 1);
     };
-    for (size_t k = first_new; k < pk.r.size(); ++k)
-        ++in_bin[bin_of(pk.r[k])];
+    for (size_t k = first_new; k < pk.r.size(); ++k) ++in_bin[bin_of(pk.r[k])];
     std::array<Vec3, 2> sol;
     auto try_place = [&](const Vec3& p, const std::vector<int>& nn, double rad) {
         std::array<Vec3, 4> q;  // neighbour positions unwrapped around p
-        for (size_t k = 0; k < nn.size(); ++k)
-            q[k] = p + pk.delta(p, pk.x[nn[k]]);
+        for (size_t k = 0; k < nn.size(); ++k) q[k] = p + pk.delta(p, pk.x[nn[k]]);
         for (int pass = 0; pass < 2; ++pass) {
             int n = 0;
             if (pass == 0 && nn.size() >= 3)
@@ -221,8 +207,7 @@ SphereSet insert_spheres(const SphereSet& fixed, const InsertionRegion& reg,
                 n = bilaterate_in_plane(q[0], q[1], zc, rad + pk.r[nn[0]], rad + pk.r[nn[1]], sol);
             }
             for (int s = 0; s < n; ++s) {
-                if (!pk.fits(sol[s], rad))
-                    continue;
+                if (!pk.fits(sol[s], rad)) continue;
                 Vec3 c = sol[s];
                 c[0] -= reg.lx * std::floor(c[0] / reg.lx);
                 pk.add(c, rad);
@@ -236,19 +221,16 @@ SphereSet insert_spheres(const SphereSet& fixed, const InsertionRegion& reg,
         const Vec3 p = random_point(reg.rmin);
         const std::vector<int> nn = pk.nearest(p, 3);
         std::array<int, bins> order;
-        for (int b = 0; b < bins; ++b)
-            order[b] = b;
+        for (int b = 0; b < bins; ++b) order[b] = b;
         std::stable_sort(order.begin(), order.end(),
                          [&](int a, int b) { return in_bin[a] < in_bin[b]; });
         size_t total = 0;
-        for (size_t c : in_bin)
-            total += c;
+        for (size_t c : in_bin) total += c;
         const double cap = 1.5 * static_cast<double>(total) / bins + 5;  // keeps it quasi-uniform
         bool placed = false;
         for (int attempt = 0; attempt < bins && !placed && nn.size() >= 2; ++attempt) {
             const int b = order[attempt];
-            if (static_cast<double>(in_bin[b]) > cap)
-                break;
+            if (static_cast<double>(in_bin[b]) > cap) break;
             const double rad =
                 reg.rmin + (reg.rmax - reg.rmin) * (b + unit(rng)) / static_cast<double>(bins);
             placed = try_place(p, nn, rad);

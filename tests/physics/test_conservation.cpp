@@ -30,8 +30,7 @@ Simulation dense_packing(int nx, int ny, std::uint64_t seed = 7, double k = 1e5)
     spec.spin = 1.0;
     spec.seed = seed;
     Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
-    for (auto& m : s.ff.material)
-        m.kn *= k / paper::k_contact, m.ks *= k / paper::k_contact;
+    for (auto& m : s.ff.material) m.kn *= k / paper::k_contact, m.ks *= k / paper::k_contact;
     z_walls(s.ff, 0.55 + 3 + 0.55, k);
     y_walls(s.ff, 0.0, ny * spec.spacing, k);
     return s;
@@ -49,8 +48,7 @@ TEST(Conservation, NewtonsThirdLawAndMomentumInAPeriodicFrictionalGas) {
             fsum += s.p.f(0, i);
             fabs += std::abs(s.p.f(0, i));
         }
-        if (fabs > 0)
-            ++touching_steps;
+        if (fabs > 0) ++touching_steps;
         ASSERT_LE(std::abs(fsum), 1e-9 * fabs + 1e-300) << "step " << k;
     }
     EXPECT_EQ(touching_steps, 5000);                    // contacts at every step
@@ -69,8 +67,7 @@ double total_energy(const Simulation& s) {
 double energy_drift(Integrator integ, double dt, int steps) {
     Simulation s = dense_packing(12, 6, 11);
     s.dt = dt;
-    for (auto& m : s.ff.material)
-        m.ks = 0, m.mu_static = m.mu_dynamic = 0;
+    for (auto& m : s.ff.material) m.ks = 0, m.mu_static = m.mu_dynamic = 0;
     s.integrator = integ;
     s.prepare();
     const double e0 = total_energy(s);

@@ -38,8 +38,7 @@ Impact collide(Simulation& s) {
         const double t = s.time();
         if (begin < 0 && g_prev >= 0 && g < 0)
             begin = t_prev + (t - t_prev) * g_prev / (g_prev - g);
-        if (begin >= 0 && g_prev < 0 && g >= 0)
-            end = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+        if (begin >= 0 && g_prev < 0 && g >= 0) end = t_prev + (t - t_prev) * g_prev / (g_prev - g);
         g_prev = g;
     }
     s.advance(10);  // free flight after the contact
@@ -132,8 +131,7 @@ TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
         const double t0 = s.time();
         s.advance(1);
         const double g = gap(s, 0, 1);
-        if (prev < 0 && g >= 0)
-            crossings.push_back(t0 + s.dt * (-prev) / (g - prev));
+        if (prev < 0 && g >= 0) crossings.push_back(t0 + s.dt * (-prev) / (g - prev));
         prev = g;
     }
     ASSERT_EQ(crossings.size(), 6u);

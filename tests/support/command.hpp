@@ -19,12 +19,10 @@ struct CommandResult {
 inline CommandResult run_command(const std::string& cmd) {
     CommandResult r;
     FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    if (!pipe)
-        return r;
+    if (!pipe) return r;
     std::array<char, 4096> buf{};
     size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
-        r.out.append(buf.data(), n);
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
     const int status = pclose(pipe);
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;

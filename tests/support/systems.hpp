@@ -78,8 +78,7 @@ inline Simulation make_sim(Particles p, double dt, bool periodic = false, double
 Simulation sheared_packing(int nx = 16, int ny = 6, std::uint64_t seed = 7);
 
 inline bool bitwise_equal(const Mat3X& a, const Mat3X& b) {
-    if (a.cols() != b.cols())
-        return false;
+    if (a.cols() != b.cols()) return false;
     return std::memcmp(a.data(), b.data(), sizeof(double) * 3 * a.cols()) == 0;
 }
 
@@ -93,17 +92,14 @@ inline Simulation sheared_packing(int nx, int ny, std::uint64_t seed) {
     spec.spin = 0.5;
     spec.seed = seed;
     Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
-    for (auto& m : s.ff.material)
-        m.kn *= 1e5 / paper::k_contact, m.ks *= 1e5 / paper::k_contact;
+    for (auto& m : s.ff.material) m.kn *= 1e5 / paper::k_contact, m.ks *= 1e5 / paper::k_contact;
     z_walls(s.ff, 0.56 + 3 + 0.56, 1e5);
     BoundarySet top, bottom;
     top.name = "top";
     bottom.name = "bottom";
     for (Index i = 0; i < s.p.size(); ++i) {
-        if (s.p.x(1, i) > ny - 1)
-            top.members.push_back(i);
-        if (s.p.x(1, i) < 1)
-            bottom.members.push_back(i);
+        if (s.p.x(1, i) > ny - 1) top.members.push_back(i);
+        if (s.p.x(1, i) < 1) bottom.members.push_back(i);
     }
     top.axis[0].ramp = VelocityRamp{0.5, 0.0, 0.01};
     attach(top, s.p);

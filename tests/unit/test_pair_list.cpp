@@ -36,8 +36,7 @@ TEST(PairList, HoldsExactlyThePairsWithinReachIncludingPeriodicImages) {
         for (Index j = i + 1; j < n; ++j) {
             Vec3 d = p.x.col(j) - p.x.col(i);
             d[0] -= lx * std::round(d[0] / lx);
-            if (d.norm() < p.radius[i] + p.radius[j] + skin)
-                expected.insert({i, j});
+            if (d.norm() < p.radius[i] + p.radius[j] + skin) expected.insert({i, j});
         }
     std::set<std::pair<Index, Index>> got;
     for (Index i = 0; i < n; ++i)
@@ -78,8 +77,7 @@ TEST(PairList, ContactHistorySurvivesForcedRebuilds) {
         spec.speed = 0.5;
         spec.spin = 1.0;
         Simulation s = make_sim(lattice_gas(spec), 1e-4, true, 16.0);
-        for (auto& m : s.ff.material)
-            m.kn = m.ks = 1e5;
+        for (auto& m : s.ff.material) m.kn = m.ks = 1e5;
         z_walls(s.ff, 4.1, 1e5);
         y_walls(s.ff, 0, 6, 1e5);
         s.prepare();

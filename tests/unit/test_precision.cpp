@@ -27,8 +27,7 @@ TEST(Precision, DoubleResolvesA1eMinus7DisplacementAtCoordinate70) {
         const double u = vib.displacement(t);
         worst = std::max(worst, std::abs((p.x(1, 0) - 70.0) - u));
         const float yf = 70.0f + static_cast<float>(u);
-        if (std::abs(u) > 1e-8 && yf != 70.0f)
-            ++resolved_in_float;
+        if (std::abs(u) > 1e-8 && yf != 70.0f) ++resolved_in_float;
     }
     EXPECT_LT(worst, 2e-14);  // double: the displacement to ~1e-7 relative of 1e-7
     EXPECT_EQ(resolved_in_float, 0) << "float cannot move 70 by less than 3.8e-6";

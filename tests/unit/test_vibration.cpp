@@ -30,8 +30,7 @@ TEST(Vibration, DisplacementIsTheTaperedSineAtEveryStep) {
         const double u = 4e-5 * f * std::sin(2 * M_PI * 1000 * s);
         ASSERT_NEAR(p.x(1, 0) - (-2.0), u, 1e-15) << "t = " << t;
         peak = std::max(peak, std::abs(u));
-        if (t < v.t_prime - 0.1 || t > v.t_prime + 0.12)
-            outside = std::max(outside, std::abs(u));
+        if (t < v.t_prime - 0.1 || t > v.t_prime + 0.12) outside = std::max(outside, std::abs(u));
     }
     EXPECT_NEAR(peak / 4e-5, std::tanh(1.0), 2e-3);  // f peaks at tanh(1) midway
     EXPECT_LT(outside, 1e-8 * 4e-5);
@@ -58,8 +57,7 @@ TEST(VelocityRamp, RampsSmoothlyAndIntegratesExactly) {
     // Displacement = integral of velocity (trapezoid on a fine grid).
     double x = 0, t = 0;
     const double h = 1e-4;
-    for (; t < 5.0 - 1e-12; t += h)
-        x += 0.5 * h * (r.velocity(t) + r.velocity(t + h));
+    for (; t < 5.0 - 1e-12; t += h) x += 0.5 * h * (r.velocity(t) + r.velocity(t + h));
     EXPECT_NEAR(r.displacement(5.0), x, 1e-10);
     EXPECT_NEAR(r.displacement(5.0), 0.004 * (4.0 - 1.0), 1e-15);
 }
