@@ -14,6 +14,7 @@ add_library(gouge_solver STATIC
     io/scene_loader.cpp
     io/drive_reader.cpp
     io/material_reader.cpp
+    io/xdmf.cpp
     io/hdf5.cpp
     io/run_file.cpp
     io/inspect.cpp

@@ -2,6 +2,7 @@
 
 #include "core/errors.hpp"
 #include "io/hdf5.hpp"
+#include "io/xdmf.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -215,6 +216,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
     fsync_path(tmp);
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw IoError(path + ": cannot rename " + tmp + " into place");
+    write_xdmf_sidecar(path, static_cast<long>(sim.p.size()), sim.time());
 }
 
 RestoredRun read_run_file(const std::string& path) {

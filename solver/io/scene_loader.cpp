@@ -294,10 +294,22 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                 else
                     r.error(selp + "/ids", id, "must be particle ids (integers)");
             }
+            // "outermost": "bottom" | "top" keeps, of the particles selected otherwise, those
+            // within 1e-3 of the lowest (highest) Y among them: the outer sheet of a block.
+            const std::string outer = r.string(sel, selp, "outermost", "", {"", "bottom", "top"});
+            auto chosen = [&](Index i) {
+                return (!by_group || codes.count(group_code(p.group[i]))) && p.x(1, i) >= ymin &&
+                       p.x(1, i) <= ymax && (!by_id || ids.count(p.id[i]));
+            };
+            double extreme = outer == "top" ? -HUGE_VAL : HUGE_VAL;
             for (Index i = 0; i < p.size(); ++i) {
-                if (by_group && !codes.count(group_code(p.group[i]))) continue;
-                if (p.x(1, i) < ymin || p.x(1, i) > ymax) continue;
-                if (by_id && !ids.count(p.id[i])) continue;
+                if (!chosen(i)) continue;
+                extreme =
+                    outer == "top" ? std::max(extreme, p.x(1, i)) : std::min(extreme, p.x(1, i));
+            }
+            for (Index i = 0; i < p.size(); ++i) {
+                if (!chosen(i)) continue;
+                if (!outer.empty() && std::abs(p.x(1, i) - extreme) > 1e-3) continue;
                 if (taken[i]) {
                     r.error(selp, "particle id " + std::to_string(p.id[i]) +
                                       " is already in another boundary set");

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace gouge::test;
 namespace fs = std::filesystem;
@@ -65,6 +67,47 @@ TEST_F(DemCli, RunsAScene_WritesARunFile_AndInspectDescribesIt) {
     EXPECT_NE(i.out.find("step 200"), std::string::npos) << i.out;
     EXPECT_NE(i.out.find("particles 18"), std::string::npos) << i.out;
     EXPECT_NE(i.out.find("21 samples"), std::string::npos) << i.out;
+}
+
+TEST_F(DemCli, RunFileHasAnXdmfSidecarForParaView) {
+    const std::string out = (dir / "view.h5").string();
+    ASSERT_EQ(run_command(dem + " run " + scene_file(small_scene()) + " --out " + out).exit_code, 0);
+    std::ifstream in(dir / "view.xmf");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("view.h5:/state/position"), std::string::npos) << text.str();
+    EXPECT_NE(text.str().find("NumberOfElements=\"18\""), std::string::npos);
+}
+
+TEST_F(DemCli, CheckpointAtTimesAndForkWithADrivePatch) {
+    json s = small_scene();
+    s["boundary_sets"] = {{{"name", "bottom"}, {"select", {{"ids", {1, 2, 3}}}}}};
+    const std::string scene = scene_file(s);
+    const std::string out = (dir / "cp.h5").string();
+    const CommandResult r =
+        run_command(dem + " run " + scene + " --out " + out + " --checkpoint-at 0.0015,0.00225");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string cp1 = (dir / "cp_000000000100.h5").string();
+    ASSERT_TRUE(fs::exists(cp1));
+    ASSERT_TRUE(fs::exists(dir / "cp_000000000150.h5"));
+    write_text(dir / "vib.json",
+               R"({"boundary_sets": [{"name": "bottom", "y": {"vibration": {"amplitude": 1e-4,
+                   "frequency": 1000, "tau": 0.0005, "duration": 0.001, "t_prime": 0.0025}}}]})");
+    const CommandResult f = run_command(dem + " run --restart " + cp1 + " --drive " +
+                                        (dir / "vib.json").string() + " --out " +
+                                        (dir / "fork.h5").string() + " --steps 100");
+    ASSERT_EQ(f.exit_code, 0) << f.out;
+    EXPECT_NE(run_command(dem + " inspect " + (dir / "fork.h5").string()).out.find("step 200"),
+              std::string::npos);
+    // A patch naming an unknown set is bad input.
+    write_text(dir / "bad.json", R"({"boundary_sets": [{"name": "nowhere"}]})");
+    const CommandResult b = run_command(dem + " run --restart " + cp1 + " --drive " +
+                                        (dir / "bad.json").string() + " --out " +
+                                        (dir / "bad.h5").string() + " --steps 10");
+    EXPECT_EQ(b.exit_code, 2);
+    EXPECT_NE(b.out.find("/boundary_sets/0/name = \"nowhere\": must name a boundary set"),
+              std::string::npos)
+        << b.out;
 }
 
 TEST_F(DemCli, RestartContinuesTheRun) {

@@ -1,0 +1,124 @@
+// Throughput of the solver on consolidated paper-like packings: particle-steps per second at 1 and
+// 2 threads, median of several repeats, measured side by side in one invocation.
+//
+// usage: bench_throughput [--sizes 2000,8000,32000] [--steps 2000] [--repeats 5]
+//                         [--cache DIR] [--scene campaigns/scenes/paper.json]
+// Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
+// 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it.
+
+#include "engine/runner.hpp"
+#include "io/drive_reader.hpp"
+#include "io/run_file.hpp"
+#include "io/scene_loader.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace gouge;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<long> parse_list(const std::string& s) {
+    std::vector<long> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');) out.push_back(std::stol(item));
+    return out;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string consolidated(const std::string& scene_path, const fs::path& cache, long target) {
+    nlohmann::json scene = read_json_file(scene_path);
+    // The paper scene has about 6000 particles at Lx = 70; particle count scales with Lx.
+    const double lx = std::max(22.0, 2.0 * std::round(35.0 * target / 6000.0));
+    scene["particles"]["generate"]["lx"] = lx;
+    scene["box"]["lx"] = lx;
+    const fs::path file = cache / ("consolidated_lx" + std::to_string(static_cast<int>(lx)) + ".h5");
+    if (fs::exists(file)) return file.string();
+    fs::create_directories(cache);
+    LoadedScene loaded = load_scene(scene, scene_path, fs::path(scene_path).parent_path().string());
+    loaded.sim.prepare();
+    std::cerr << "[bench] consolidating " << loaded.sim.p.size() << " particles (Lx = " << lx
+              << ") into " << file << "\n";
+    RunRequest req;
+    req.steps = loaded.steps;
+    req.settle = loaded.settle;
+    req.out = file.string();
+    req.label = "consolidate";
+    execute_run(loaded.sim, loaded.scene, current_provenance(loaded.scene), req);
+    return file.string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<long> sizes = {2000, 8000, 32000};
+    long steps = 2000;
+    int repeats = 5;
+    fs::path cache = "build/bench-cache";
+    std::string scene = "campaigns/scenes/paper.json";
+    for (int a = 1; a < argc; ++a) {
+        const std::string arg = argv[a];
+        auto next = [&]() -> std::string {
+            if (a + 1 >= argc) throw std::runtime_error(arg + " needs a value");
+            return argv[++a];
+        };
+        if (arg == "--sizes") sizes = parse_list(next());
+        else if (arg == "--steps") steps = std::stol(next());
+        else if (arg == "--repeats") repeats = std::stoi(next());
+        else if (arg == "--cache") cache = next();
+        else if (arg == "--scene") scene = next();
+        else {
+            std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--repeats R] "
+                         "[--cache DIR] [--scene FILE]\n";
+            return arg == "--help" || arg == "-h" ? 0 : 2;
+        }
+    }
+    const nlohmann::json shear = nlohmann::json::parse(R"({"damping": 100.0, "boundary_sets": [
+        {"name": "substrate_outer"},
+        {"name": "driver_outer", "x": {"velocity": 0.004, "ramp_time": 0.01},
+         "y": {"servo": {"stress": 6000, "push": "-", "gain": 1e-6, "max_speed": 0.1}}}]})");
+    std::printf("%-10s %-8s %-8s %14s %14s %10s\n", "particles", "pairs", "contacts",
+                "1 thread", "2 threads", "2T / 1T");
+    for (long target : sizes) {
+        const std::string file = consolidated(scene, cache, target);
+        std::vector<double> rate[2];
+        long n = 0, pairs = 0, contacts = 0;
+        for (int r = 0; r < repeats; ++r) {
+            for (int t = 0; t < 2; ++t) {  // interleaved, so drifts of the machine hit both
+                omp_set_num_threads(t + 1);
+                RestoredRun run = read_run_file(file);
+                apply_drive_patch(run.sim, shear, "bench shear patch");
+                run.sim.sample_every = 100;
+                const auto start = std::chrono::steady_clock::now();
+                run.sim.advance(steps);
+                const double s =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                n = run.sim.p.size();
+                pairs = run.sim.pairs.pair_count();
+                contacts = static_cast<long>(run.sim.series.column("contacts").back());
+                rate[t].push_back(static_cast<double>(steps) * n / s);
+            }
+        }
+        const double one = median(rate[0]), two = median(rate[1]);
+        std::printf("%-10ld %-8ld %-8ld %14.4g %14.4g %10.2f\n", n, pairs, contacts, one, two,
+                    two / one);
+    }
+    std::printf("particle-steps per second, median of %d repeats of %ld steps each\n", repeats,
+                steps);
+    return 0;
+}

@@ -1,0 +1,120 @@
+// The paper's geometry generator: deterministic per seed, no overlaps, radius ranges filled, the
+// HCP geometry exact, every roughness particle held by bonds, outer sheets selectable.
+
+#include "contact/bonds.hpp"
+#include "io/scene_loader.hpp"
+#include "scene/sheared_layer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+
+using namespace gouge;
+
+namespace {
+
+ShearedLayerSpec small_spec(std::uint64_t seed = 3) {
+    ShearedLayerSpec s;
+    s.lx = 20;
+    s.gouge_thickness = 5;
+    s.seed = seed;
+    return s;
+}
+
+TEST(ShearedLayer, IsDeterministicPerSeed) {
+    const Particles a = generate_sheared_layer(small_spec(3), nullptr);
+    const Particles b = generate_sheared_layer(small_spec(3), nullptr);
+    const Particles c = generate_sheared_layer(small_spec(4), nullptr);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * 3 * a.size()), 0);
+    EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), sizeof(double) * a.size()), 0);
+    EXPECT_TRUE(a.size() != c.size() || a.x != c.x);
+}
+
+TEST(ShearedLayer, HasNoOverlapsAndFillsTheRadiusRanges) {
+    ShearedLayerReport rep;
+    const ShearedLayerSpec spec = small_spec();
+    const Particles p = generate_sheared_layer(spec, &rep);
+    PairList list;
+    build_pair_list(p, p.x, Box{true, spec.lx}, 0.0, PairExclusions{}, PairList{}, list);
+    double worst = 0;
+    for (Index i = 0; i < p.size(); ++i)
+        for (Index k = list.owner_begin(i); k < list.owner_end(i); ++k) {
+            const Index j = list.partner[k];
+            Vec3 d = p.x.col(j) - p.x.col(i);
+            d[0] += list.shift_x[k];
+            worst = std::max(worst, p.radius[i] + p.radius[j] - d.norm());
+        }
+    EXPECT_LT(worst, 1e-8);
+    for (Index i = 0; i < p.size(); ++i) {  // inside the Z walls
+        EXPECT_GE(p.x(2, i) - p.radius[i], -1e-9);
+        EXPECT_LE(p.x(2, i) + p.radius[i], spec.lz + 1e-9);
+    }
+    EXPECT_GT(rep.gouge, 500u);
+    EXPECT_LT(rep.gouge_psd.rmin, 0.37);
+    EXPECT_GT(rep.gouge_psd.rmax, 0.53);
+    EXPECT_GE(rep.gouge_psd.rmin, spec.gouge_rmin);
+    EXPECT_LE(rep.gouge_psd.rmax, spec.gouge_rmax);
+    EXPECT_LT(rep.roughness_psd.rmin, 0.35);
+    EXPECT_GT(rep.roughness_psd.rmax, 0.9);
+    for (size_t c : rep.gouge_psd.counts) EXPECT_GT(c, 0u);  // every bin of the range is used
+}
+
+TEST(ShearedLayer, HcpSheetsAreExact_35ARow_ThreeRowsAcrossLz) {
+    ShearedLayerSpec spec;  // the paper's Lx = 70
+    spec.gouge_thickness = 2;
+    ShearedLayerReport rep;
+    const Particles p = generate_sheared_layer(spec, &rep);
+    std::map<std::pair<long, long>, int> rows;  // (sheet y, row z) -> count, substrate
+    for (Index i = 0; i < p.size(); ++i) {
+        if (!(p.group[i] == Group{Kind::hcp, Block::substrate})) continue;
+        EXPECT_DOUBLE_EQ(p.radius[i], 1.0);
+        ++rows[{std::lround(p.x(1, i) * 1000), std::lround(p.x(2, i) * 1000)}];
+    }
+    // Sheets A (3 rows) B (2 rows) A (3 rows): 8 rows of 35.
+    ASSERT_EQ(rows.size(), 8u);
+    for (const auto& [key, count] : rows) EXPECT_EQ(count, 35);
+    EXPECT_EQ(rep.hcp, 2u * 8u * 35u);
+    // Sheet spacing 2 sqrt(2/3), rows sqrt(3) apart, bottom row touching the wall.
+    std::vector<long> ys;
+    for (const auto& [key, count] : rows)
+        if (ys.empty() || ys.back() != key.first) ys.push_back(key.first);
+    ASSERT_EQ(ys.size(), 3u);
+    EXPECT_NEAR((ys[1] - ys[0]) / 1000.0, 2 * std::sqrt(2.0 / 3.0), 1e-3);
+    // Every HCP neighbour pair is exactly touching: bonds at tolerance 1e-9 find them.
+    const Bonds bonds = make_bonds(p, Box{true, spec.lx}, 1e-9, 1.0);
+    std::vector<int> count(p.size(), 0);
+    for (Index b = 0; b < bonds.size(); ++b) ++count[bonds.i[b]], ++count[bonds.j[b]];
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.group[i].kind != Kind::roughness) continue;
+        const bool wall = p.x(2, i) - p.radius[i] < 1e-6 || p.x(2, i) + p.radius[i] > spec.lz - 1e-6;
+        EXPECT_GE(count[i] + (wall ? 1 : 0), 3) << "roughness particle " << p.id[i];
+    }
+}
+
+TEST(ShearedLayer, OuterSheetsAreSelectableBoundarySets) {
+    const nlohmann::json scene = nlohmann::json::parse(R"({
+      "particles": {"generate": {"lx": 20, "gouge_thickness": 3, "seed": 2}},
+      "box": {"periodic_x": true, "lx": 20},
+      "materials": [
+        {"between": ["gouge", "gouge"], "law": "hooke_cundall_strack", "kn": 5.954e7, "ks": 5.954e7, "mu_static": 0.4, "mu_dynamic": 0.4},
+        {"between": ["gouge", "hcp"], "law": "hooke_cundall_strack", "kn": 5.954e7, "ks": 5.954e7, "mu_static": 0.7, "mu_dynamic": 0.7},
+        {"between": ["gouge", "roughness"], "law": "hooke_cundall_strack", "kn": 5.954e7, "ks": 5.954e7, "mu_static": 0.7, "mu_dynamic": 0.7},
+        {"between": ["hcp", "hcp"], "law": "elastic_repulsion", "k": 2.9775e7},
+        {"between": ["hcp", "roughness"], "law": "elastic_repulsion", "k": 2.9775e7},
+        {"between": ["roughness", "roughness"], "law": "elastic_repulsion", "k": 2.9775e7}],
+      "bonds": {"tolerance": 1e-6, "stiffness": 2.9775e7},
+      "boundary_sets": [
+        {"name": "substrate_outer", "select": {"groups": ["substrate_hcp"], "outermost": "bottom"}},
+        {"name": "driver_outer", "select": {"groups": ["driver_hcp"], "outermost": "top"}}]})");
+    const LoadedScene s = load_scene(scene, "test", ".");
+    ASSERT_EQ(s.sim.sets.size(), 2u);
+    EXPECT_EQ(s.sim.sets[0].members.size(), 30u);  // 3 rows of 10 (Lx = 20)
+    EXPECT_EQ(s.sim.sets[1].members.size(), 30u);
+    for (Index i : s.sim.sets[0].members) EXPECT_NEAR(s.sim.p.x(1, i), 1.0, 1e-9);
+    EXPECT_GT(s.sim.bonds.size(), 100);
+}
+
+}  // namespace
