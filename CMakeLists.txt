@@ -55,6 +55,8 @@ endif()
 
 enable_testing()
 add_subdirectory(solver)
+add_subdirectory(db)
+add_subdirectory(orchestrator)
 add_subdirectory(tests)
 if(GOUGE_BUILD_BENCH)
     add_subdirectory(bench)

@@ -9,6 +9,7 @@
 #include <ctime>
 #include <fcntl.h>
 #include <unistd.h>
+#include <mutex>
 #include <unordered_map>
 
 #ifndef GOUGE_VERSION
@@ -86,8 +87,15 @@ void fsync_path(const std::string& path) {
 
 }  // namespace
 
+// The serial HDF5 library is not thread-safe: one file operation at a time in this process.
+std::mutex& hdf5_mutex() {
+    static std::mutex m;
+    return m;
+}
+
 void write_run_file(const std::string& path, const Simulation& sim, const json& scene,
                     const Provenance& prov) {
+    const std::lock_guard<std::mutex> lock(hdf5_mutex());
     const std::string tmp = path + ".tmp";
     {
         h5::File f = h5::File::create(tmp);
@@ -219,19 +227,40 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
     write_xdmf_sidecar(path, static_cast<long>(sim.p.size()), sim.time());
 }
 
-RestoredRun read_run_file(const std::string& path) {
-    h5::File f = h5::File::open_read(path);
+namespace {
+void check_header(const h5::File& f, const std::string& path) {
     if (!h5::has_attr(f, "/", "format") || h5::attr_string(f, "/", "format") != "gouge-run")
         throw CorruptFileError(path + ": not a gouge run file or checkpoint (no format tag)");
     const std::int64_t version = h5::attr_int64(f, "/", "format_version");
     if (version != run_file_format_version)
-        throw CorruptFileError(
-            path + ": file format version " + std::to_string(version) +
-            " is not supported (this gouge reads version " +
-            std::to_string(run_file_format_version) +
-            (version > run_file_format_version ? "; written by a newer gouge)" : ")"));
+        throw CorruptFileError(path + ": file format version " + std::to_string(version) +
+                               " is not supported (this gouge reads version " +
+                               std::to_string(run_file_format_version) +
+                               (version > run_file_format_version ? "; written by a newer gouge)"
+                                                                  : ")"));
     if (!h5::has_attr(f, "/", "complete"))
         throw CorruptFileError(path + ": the file was not completely written");
+}
+}  // namespace
+
+Series read_series(const std::string& path, double* time) {
+    const std::lock_guard<std::mutex> lock(hdf5_mutex());
+    h5::File f = h5::File::open_read(path);
+    check_header(f, path);
+    Series s(observable_names());
+    for (size_t c = 0; c < s.names.size(); ++c)
+        s.columns[c] = h5::read_double(f, "/series/" + s.names[c]);
+    for (const auto& col : s.columns)
+        if (col.size() != s.rows())
+            throw CorruptFileError(path + ": /series columns differ in length");
+    if (time) *time = h5::attr_double(f, "/", "time");
+    return s;
+}
+
+RestoredRun read_run_file(const std::string& path) {
+    std::unique_lock<std::mutex> lock(hdf5_mutex());
+    h5::File f = h5::File::open_read(path);
+    check_header(f, path);
 
     RestoredRun out;
     out.provenance = {h5::attr_string(f, "/", "gouge_version"), h5::attr_string(f, "/", "git_hash"),
@@ -362,6 +391,8 @@ RestoredRun read_run_file(const std::string& path) {
     need(spring.size(), 3 * owner.size(), "/pairs/shear_spring");
     need(sliding.size(), owner.size(), "/pairs/sliding");
     const double builds = scalar(f, "/pairs/builds");
+    f.close();
+    lock.unlock();  // the rest touches no file
     sim.prepare(&x_at_build);
     sim.pairs.builds = static_cast<std::int64_t>(builds);
     for (size_t k = 0; k < owner.size(); ++k) {

@@ -42,4 +42,7 @@ struct RestoredRun {
 // Throws CorruptFileError (a missing/truncated/corrupt file, an unknown version) naming the file.
 RestoredRun read_run_file(const std::string& path);
 
+// Only the time series of a run file (checked like read_run_file), and its time.
+Series read_series(const std::string& path, double* time = nullptr);
+
 }  // namespace gouge

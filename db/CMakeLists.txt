@@ -1,0 +1,15 @@
+# The results store: the one module that writes SQL. Migrations are embedded at build time.
+file(GLOB migration_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/migrations/*.sql)
+list(SORT migration_files)
+set(migrations_cpp ${CMAKE_CURRENT_BINARY_DIR}/migrations.cpp)
+set(body "// Generated from db/migrations/*.sql by CMake. Do not edit.\n#include \"migrations.hpp\"\nnamespace gouge::db {\nconst std::vector<std::string>& migrations() {\n    static const std::vector<std::string> all = {\n")
+foreach(f ${migration_files})
+    file(READ ${f} sql)
+    string(APPEND body "        R\"gouge_sql(${sql})gouge_sql\",\n")
+endforeach()
+string(APPEND body "    };\n    return all;\n}\n}  // namespace gouge::db\n")
+file(GENERATE OUTPUT ${migrations_cpp} CONTENT "${body}")
+
+add_library(gouge_db STATIC sqlite.cpp store.cpp ${migrations_cpp})
+target_include_directories(gouge_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gouge_db PUBLIC gouge_solver SQLite::SQLite3 PRIVATE gouge_warnings)

@@ -1,0 +1,305 @@
+#include "store.hpp"
+
+#include "core/errors.hpp"
+#include "migrations.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
+
+namespace gouge::db {
+
+namespace {
+
+double now() {
+    return static_cast<double>(std::time(nullptr));
+}
+
+Value opt(const std::optional<double>& v) {
+    return v ? Value(*v) : Value(nullptr);
+}
+Value opt(const std::optional<int>& v) {
+    return v ? Value(static_cast<std::int64_t>(*v)) : Value(nullptr);
+}
+Value opt(const std::optional<std::string>& v) {
+    return v ? Value(*v) : Value(nullptr);
+}
+
+Table collect(Statement& s) {
+    Table t;
+    for (int c = 0; c < s.columns(); ++c) t.columns.push_back(s.name(c));
+    while (s.step()) {
+        std::vector<Value> row;
+        for (int c = 0; c < s.columns(); ++c) row.push_back(s.value(c));
+        t.rows.push_back(std::move(row));
+    }
+    return t;
+}
+
+}  // namespace
+
+Store::Store(const std::string& path, bool read_only) : c_(path, read_only) {
+    if (!read_only) migrate();
+}
+
+int Store::schema_version() {
+    Statement has(c_, "SELECT count(*) FROM sqlite_master WHERE name = 'schema_version'");
+    has.step();
+    if (has.integer(0) == 0) return 0;
+    Statement v(c_, "SELECT max(version) FROM schema_version");
+    v.step();
+    return static_cast<int>(v.integer(0));
+}
+
+void Store::migrate() {
+    const int have = schema_version();
+    const int latest = static_cast<int>(migrations().size());
+    if (have > latest)
+        throw ConfigError(c_.path() + ": database schema version " + std::to_string(have) +
+                          " is newer than this gouge (" + std::to_string(latest) + ")");
+    for (int k = have; k < latest; ++k) {
+        Transaction t(c_);
+        c_.exec(migrations()[k]);
+        if (k > 0) {
+            Statement s(c_, "UPDATE schema_version SET version = ?");
+            s.bind(1, static_cast<std::int64_t>(k + 1)).run();
+        }
+        t.commit();
+    }
+}
+
+int Store::ensure_campaign(const std::string& name, const std::string& file,
+                           const std::string& hash, const std::string& spec_json) {
+    Statement find(c_, "SELECT id FROM campaigns WHERE spec_hash = ?");
+    find.bind(1, hash);
+    if (find.step()) return static_cast<int>(find.integer(0));
+    Statement ins(c_, "INSERT INTO campaigns (name, file, spec_hash, spec_json, created) "
+                      "VALUES (?, ?, ?, ?, ?)");
+    ins.bind_all({name, file, hash, spec_json, now()}).run();
+    return static_cast<int>(sqlite3_last_insert_rowid(c_.handle()));
+}
+
+std::optional<std::string> Store::campaign_hash() {
+    Statement s(c_, "SELECT spec_hash FROM campaigns ORDER BY id LIMIT 1");
+    if (s.step()) return s.text(0);
+    return std::nullopt;
+}
+
+void Store::add_run(int campaign_id, const RunRow& r) {
+    Statement s(c_, "INSERT OR IGNORE INTO runs (id, campaign_id, kind, pressure_mpa, "
+                    "vibration_index, t_prime, amplitude, parent, params_json) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    s.bind_all({r.id, static_cast<std::int64_t>(campaign_id), r.kind, r.pressure_mpa,
+                opt(r.vibration_index), opt(r.t_prime), opt(r.amplitude), opt(r.parent),
+                r.params_json})
+        .run();
+}
+
+namespace {
+RunRow read_run(Statement& s) {
+    RunRow r;
+    r.id = s.text(0);
+    r.kind = s.text(1);
+    r.pressure_mpa = s.real(2);
+    if (!s.is_null(3)) r.vibration_index = static_cast<int>(s.integer(3));
+    if (!s.is_null(4)) r.t_prime = s.real(4);
+    if (!s.is_null(5)) r.amplitude = s.real(5);
+    if (!s.is_null(6)) r.parent = s.text(6);
+    r.state = s.text(7);
+    r.attempts = static_cast<int>(s.integer(8));
+    r.error = s.text(9);
+    r.output = s.text(10);
+    r.checkpoint = s.text(11);
+    r.progress = s.real(12);
+    r.seconds = s.real(13);
+    r.steps = s.integer(14);
+    r.particles = s.integer(15);
+    r.params_json = s.text(16);
+    return r;
+}
+const char* run_columns =
+    "SELECT id, kind, pressure_mpa, vibration_index, t_prime, amplitude, parent, state, attempts, "
+    "error, output, checkpoint, progress, seconds, steps, particles, params_json FROM runs ";
+}  // namespace
+
+std::vector<RunRow> Store::runs() {
+    Statement s(c_, std::string(run_columns) +
+                        "ORDER BY pressure_mpa, kind, vibration_index, amplitude, id");
+    std::vector<RunRow> out;
+    while (s.step()) out.push_back(read_run(s));
+    return out;
+}
+
+std::optional<RunRow> Store::run(const std::string& id) {
+    Statement s(c_, std::string(run_columns) + "WHERE id = ?");
+    s.bind(1, id);
+    if (s.step()) return read_run(s);
+    return std::nullopt;
+}
+
+void Store::mark_running(const std::string& id) {
+    Statement s(c_, "UPDATE runs SET state = 'running', attempts = attempts + 1, started = ?, "
+                    "progress = 0, error = NULL WHERE id = ?");
+    s.bind_all({now(), id}).run();
+}
+
+void Store::set_progress(const std::string& id, double progress, const std::string& checkpoint) {
+    Statement s(c_, checkpoint.empty()
+                        ? "UPDATE runs SET progress = ?1 WHERE id = ?3"
+                        : "UPDATE runs SET progress = ?1, checkpoint = ?2 WHERE id = ?3");
+    s.bind(1, progress);
+    if (!checkpoint.empty()) s.bind(2, checkpoint);
+    s.bind(3, id).run();
+}
+
+void Store::mark_done(const std::string& id, const std::string& output, double seconds,
+                      std::int64_t steps, std::int64_t particles, const nlohmann::json& prov,
+                      const std::optional<Measures>& m) {
+    Transaction t(c_);
+    if (m) {
+        Statement s(c_, "INSERT OR REPLACE INTO measures (run_id, window_begin, window_end, "
+                        "mu_start, friction_drop, friction_drop_start, stress_drop, "
+                        "energy_release, energy_integral, rs_peak, rs_final, rs_ref_peak) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        s.bind_all({id, m->window_begin, m->window_end, m->mu_start, m->friction_drop,
+                    m->friction_drop_start, m->stress_drop, m->energy_release, m->energy_integral,
+                    m->rs_peak, m->rs_final, m->rs_ref_peak})
+            .run();
+    }
+    Statement s(c_, "UPDATE runs SET state = 'done', output = ?, seconds = ?, steps = ?, "
+                    "particles = ?, provenance_json = ?, finished = ?, progress = 1, error = NULL "
+                    "WHERE id = ?");
+    s.bind_all({output, seconds, steps, particles, prov.dump(), now(), id}).run();
+    t.commit();
+}
+
+void Store::mark_failed(const std::string& id, const std::string& error, bool retry) {
+    Statement s(c_, "UPDATE runs SET state = ?, error = ? WHERE id = ?");
+    s.bind_all({std::string(retry ? "pending" : "failed"), error, id}).run();
+}
+
+void Store::reset_interrupted() {
+    c_.exec("UPDATE runs SET state = 'pending' WHERE state = 'running'");
+}
+
+void Store::set_fork_point(const ForkPoint& f) {
+    Statement s(c_, "INSERT OR REPLACE INTO fork_points (reference_id, vibration_index, t_prime, "
+                    "fork_time, checkpoint, mu, shear_stress) VALUES (?, ?, ?, ?, ?, ?, ?)");
+    s.bind_all({f.reference_id, static_cast<std::int64_t>(f.vibration_index), f.t_prime,
+                f.fork_time, f.checkpoint, f.mu, f.shear_stress})
+        .run();
+}
+
+std::optional<ForkPoint> Store::fork_point(const std::string& reference_id, int index) {
+    Statement s(c_, "SELECT t_prime, fork_time, checkpoint, mu, shear_stress FROM fork_points "
+                    "WHERE reference_id = ? AND vibration_index = ?");
+    s.bind_all({reference_id, static_cast<std::int64_t>(index)});
+    if (!s.step()) return std::nullopt;
+    return ForkPoint{reference_id, index, s.real(0), s.real(1), s.real(3), s.real(4), s.text(2)};
+}
+
+Table query_friction_drops(Connection& c, std::optional<double> pressure) {
+    Statement s(c, "SELECT r.pressure_mpa, r.vibration_index, r.t_prime, f.shear_stress, f.mu, "
+                   "r.amplitude, m.friction_drop, m.friction_drop_start, m.stress_drop, "
+                   "m.energy_release, m.rs_peak "
+                   "FROM runs r JOIN measures m ON m.run_id = r.id "
+                   "JOIN runs ref ON ref.kind = 'reference' AND ref.pressure_mpa = r.pressure_mpa "
+                   "AND ref.campaign_id = r.campaign_id "
+                   "LEFT JOIN fork_points f ON f.reference_id = ref.id "
+                   "AND f.vibration_index = r.vibration_index "
+                   "WHERE r.kind = 'perturbed' AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude");
+    s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
+    return collect(s);
+}
+
+Table query_energies(Connection& c, std::optional<double> pressure) {
+    Statement s(c, "SELECT r.pressure_mpa, r.vibration_index, r.t_prime, r.amplitude, "
+                   "m.energy_release, m.energy_integral, m.stress_drop, m.rs_peak, m.rs_final "
+                   "FROM runs r JOIN measures m ON m.run_id = r.id WHERE r.kind = 'perturbed' "
+                   "AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude");
+    s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
+    return collect(s);
+}
+
+Table query_runs(Connection& c) {
+    Statement s(c, "SELECT substr(id, 1, 12) AS id, kind, pressure_mpa, vibration_index, "
+                   "t_prime, amplitude, state, attempts, round(progress, 3) AS progress, "
+                   "round(seconds, 1) AS seconds, steps, error FROM runs "
+                   "ORDER BY pressure_mpa, kind, vibration_index, amplitude");
+    return collect(s);
+}
+
+Table query_sql(Connection& c, const std::string& sql) {
+    Statement s(c, sql);
+    return collect(s);
+}
+
+namespace {
+std::string cell(const Value& v, bool quote_strings) {
+    if (std::holds_alternative<std::nullptr_t>(v)) return quote_strings ? "null" : "";
+    if (auto* n = std::get_if<std::int64_t>(&v)) return std::to_string(*n);
+    if (auto* d = std::get_if<double>(&v)) {
+        std::ostringstream o;
+        o << std::setprecision(6) << *d;
+        return o.str();
+    }
+    const std::string& s = std::get<std::string>(v);
+    return quote_strings ? nlohmann::json(s).dump() : s;
+}
+}  // namespace
+
+std::string format_table(const Table& t, const std::string& format) {
+    std::ostringstream out;
+    if (format == "json") {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const auto& r : t.rows) {
+            nlohmann::json o = nlohmann::json::object();
+            for (size_t c = 0; c < t.columns.size(); ++c) {
+                const Value& v = r[c];
+                if (std::holds_alternative<std::nullptr_t>(v))
+                    o[t.columns[c]] = nullptr;
+                else if (auto* n = std::get_if<std::int64_t>(&v))
+                    o[t.columns[c]] = *n;
+                else if (auto* d = std::get_if<double>(&v))
+                    o[t.columns[c]] = *d;
+                else
+                    o[t.columns[c]] = std::get<std::string>(v);
+            }
+            rows.push_back(o);
+        }
+        out << rows.dump(1) << "\n";
+    } else if (format == "csv") {
+        for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+        out << "\n";
+        for (const auto& r : t.rows) {
+            for (size_t c = 0; c < r.size(); ++c) {
+                std::string s = cell(r[c], false);
+                if (s.find_first_of(",\"\n") != std::string::npos) s = nlohmann::json(s).dump();
+                out << (c ? "," : "") << s;
+            }
+            out << "\n";
+        }
+    } else {
+        std::vector<size_t> width(t.columns.size());
+        for (size_t c = 0; c < t.columns.size(); ++c) width[c] = t.columns[c].size();
+        for (const auto& r : t.rows)
+            for (size_t c = 0; c < r.size(); ++c)
+                width[c] = std::max(width[c], cell(r[c], false).size());
+        for (size_t c = 0; c < t.columns.size(); ++c)
+            out << (c ? "  " : "") << std::setw(static_cast<int>(width[c])) << t.columns[c];
+        out << "\n";
+        for (const auto& r : t.rows) {
+            for (size_t c = 0; c < r.size(); ++c)
+                out << (c ? "  " : "") << std::setw(static_cast<int>(width[c]))
+                    << cell(r[c], false);
+            out << "\n";
+        }
+        out << "(" << t.rows.size() << " rows)\n";
+    }
+    return out.str();
+}
+
+}  // namespace gouge::db

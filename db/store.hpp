@@ -1,0 +1,88 @@
+#pragma once
+// The campaign's results store (SQLite, WAL). One writer: only the campaign's scheduler opens it
+// read-write. Every statement of the application lives here; definitions in db/README.md.
+
+#include "sqlite.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gouge::db {
+
+struct RunRow {
+    std::string id, kind;
+    double pressure_mpa = 0;
+    std::optional<int> vibration_index;
+    std::optional<double> t_prime, amplitude;
+    std::optional<std::string> parent;
+    std::string state = "pending";
+    int attempts = 0;
+    std::string error, output, checkpoint;
+    double progress = 0, seconds = 0;
+    std::int64_t steps = 0, particles = 0;
+    std::string params_json;
+};
+
+struct Measures {
+    double window_begin = 0, window_end = 0, mu_start = 0;
+    double friction_drop = 0, friction_drop_start = 0, stress_drop = 0;
+    double energy_release = 0, energy_integral = 0;
+    double rs_peak = 0, rs_final = 0, rs_ref_peak = 0;
+};
+
+struct ForkPoint {
+    std::string reference_id;
+    int vibration_index = 0;
+    double t_prime = 0, fork_time = 0, mu = 0, shear_stress = 0;
+    std::string checkpoint;
+};
+
+class Store {
+public:
+    // Opens (creating and migrating if needed) DIR/campaign.db.
+    explicit Store(const std::string& path, bool read_only = false);
+    int schema_version();
+    Connection& connection() { return c_; }
+
+    int ensure_campaign(const std::string& name, const std::string& file, const std::string& hash,
+                        const std::string& spec_json);
+    std::optional<std::string> campaign_hash();
+    // Inserts the run if it is new; an existing row is left as it is (resume).
+    void add_run(int campaign_id, const RunRow& r);
+    std::vector<RunRow> runs();
+    std::optional<RunRow> run(const std::string& id);
+
+    void mark_running(const std::string& id);
+    void set_progress(const std::string& id, double progress, const std::string& checkpoint);
+    // Marks done; with measures, both in one transaction.
+    void mark_done(const std::string& id, const std::string& output, double seconds,
+                   std::int64_t steps, std::int64_t particles, const nlohmann::json& provenance,
+                   const std::optional<Measures>& m);
+    void mark_failed(const std::string& id, const std::string& error, bool retry);
+    void reset_interrupted();  // 'running' rows of a dead process go back to 'pending'
+
+    void set_fork_point(const ForkPoint& f);
+    std::optional<ForkPoint> fork_point(const std::string& reference_id, int index);
+
+private:
+    void migrate();
+    Connection c_;
+};
+
+// Query results as a table of columns and string cells, for printing.
+struct Table {
+    std::vector<std::string> columns;
+    std::vector<std::vector<Value>> rows;
+};
+
+Table query_friction_drops(Connection& c, std::optional<double> pressure);
+Table query_energies(Connection& c, std::optional<double> pressure);
+Table query_runs(Connection& c);
+Table query_sql(Connection& c, const std::string& sql);
+
+std::string format_table(const Table& t, const std::string& format);  // table | csv | json
+
+}  // namespace gouge::db

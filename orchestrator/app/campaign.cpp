@@ -1,0 +1,248 @@
+// campaign: run, resume, inspect and query a study. Thin: parse arguments, call the library, map
+// errors to exit codes (0 ok, 1 run failed, 2 bad input).
+
+#include "campaign/spec.hpp"
+#include "core/errors.hpp"
+#include "db/store.hpp"
+#include "farm/farm.hpp"
+#include "farm/mpi_farm.hpp"
+#include "farm/scheduler.hpp"
+#include "io/drive_reader.hpp"
+#include "io/run_file.hpp"
+#include "plan/plan.hpp"
+
+#include <CLI/CLI.hpp>
+#include <mpi.h>
+
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sys/file.h>
+#include <thread>
+#include <unistd.h>
+
+#ifndef GOUGE_SOURCE_DIR
+#define GOUGE_SOURCE_DIR "."
+#endif
+
+using namespace gouge;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool under_mpirun() {
+    return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") ||
+           std::getenv("PMIX_RANK");
+}
+
+// Held for the life of the process: a second `campaign run` on the same folder is refused.
+int lock_folder(const plan::Layout& layout) {
+    const int fd = ::open(layout.lock().c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd < 0) throw IoError(layout.lock() + ": cannot create the lock file");
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        std::ifstream in(layout.lock());
+        std::string pid;
+        std::getline(in, pid);
+        ::close(fd);
+        throw ConfigError(layout.dir + ": this campaign is being run by another process" +
+                          (pid.empty() ? "" : " (pid " + pid + ")") +
+                          "; wait for it, or stop it first");
+    }
+    const std::string pid = std::to_string(getpid()) + "\n";
+    if (ftruncate(fd, 0) != 0 || write(fd, pid.data(), pid.size()) < 0) {
+    }
+    return fd;
+}
+
+int do_run(const std::string& file, std::string workdir, int jobs, int threads, int rank,
+           int ranks) {
+    campaign::Spec spec = campaign::read_spec(file);
+    if (workdir.empty()) workdir = "runs/" + spec.name;
+    plan::Layout layout{fs::absolute(workdir).string()};
+    if (rank > 0) {  // MPI worker
+        farm::mpi_worker_loop(spec, threads > 0 ? threads : 1);
+        return 0;
+    }
+    fs::create_directories(layout.dir);
+    const int lock = lock_folder(layout);
+    (void)lock;
+    const std::string hash = canonical_hash(spec.canonical);
+    db::Store store(layout.db());
+    if (const auto existing = store.campaign_hash(); existing && *existing != hash)
+        throw ConfigError(file + ": " + layout.dir + " holds a different campaign (hash " +
+                          *existing + ", this file " + hash +
+                          "); use another --workdir or the original file");
+    {
+        std::ofstream out(layout.spec() + ".tmp");
+        out << spec.canonical.dump(1) << "\n";
+        out.close();
+        fs::rename(layout.spec() + ".tmp", layout.spec());
+    }
+    const int id =
+        store.ensure_campaign(spec.name, fs::absolute(file).string(), hash, spec.canonical.dump());
+    store.reset_interrupted();
+    for (const auto& row : plan::plan_runs(spec)) store.add_run(id, row);
+
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::unique_ptr<farm::Farm> f;
+    if (ranks > 1) {
+        f = farm::mpi_farm(ranks, threads > 0 ? threads : 1);
+    } else {
+        jobs = std::max(1, jobs);
+        const int per = threads > 0 ? threads : std::max(1, cores / jobs);
+        f = farm::local_farm(spec, jobs, per);
+    }
+    std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f->describe()
+              << ")\n";
+    const farm::Outcome o = farm::run_campaign(spec, layout, store, id, *f, std::cerr);
+    f->shutdown();
+    std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.blocked
+              << " not run\n";
+    if (o.particle_steps > 0)
+        std::cerr << "[info] cost: " << o.particle_steps << " particle-steps; the naive campaign "
+                  << "(every perturbed run sheared from the start) needs " << o.naive_particle_steps
+                  << ": " << o.naive_particle_steps / o.particle_steps << "x more\n";
+    return o.failed > 0 || o.blocked > 0 ? 1 : 0;
+}
+
+std::string db_of(const std::string& dir) {
+    const std::string path = dir + "/campaign.db";
+    if (!fs::exists(path))
+        throw ConfigError(dir +
+                          ": not a campaign folder (no campaign.db); run `campaign run FILE "
+                          "--workdir " +
+                          dir + "` first");
+    return path;
+}
+
+int do_status(const std::string& dir) {
+    db::Store store(db_of(dir), true);
+    const auto runs = store.runs();
+    std::map<std::string, std::map<std::string, int>> counts;
+    double seconds = 0, done_runs = 0;
+    for (const auto& r : runs) {
+        ++counts[r.kind][r.state];
+        if (r.state == "done") seconds += r.seconds, ++done_runs;
+    }
+    std::cout << dir << ": " << runs.size() << " runs\n";
+    for (const auto& [kind, states] : counts) {
+        std::cout << "  " << kind << ":";
+        for (const auto& [state, n] : states) std::cout << " " << state << "=" << n;
+        std::cout << "\n";
+    }
+    int pending = 0;
+    for (const auto& r : runs) {
+        if (r.state == "running")
+            std::cout << "  running " << r.id.substr(0, 12) << " " << r.kind << " "
+                      << r.pressure_mpa << " MPa " << static_cast<int>(100 * r.progress) << "%\n";
+        if (r.state == "failed")
+            std::cout << "  failed  " << r.id.substr(0, 12) << " " << r.kind << ": " << r.error
+                      << "\n";
+        if (r.state == "pending" || r.state == "running") ++pending;
+    }
+    if (done_runs > 0 && pending > 0)
+        std::cout << "  eta: about " << static_cast<int>(pending * seconds / done_runs)
+                  << " s of solver time at the mean run cost so far\n";
+    return 0;
+}
+
+int do_query(const std::string& dir, const std::string& what, std::optional<double> pressure,
+             const std::string& format, const std::string& sql) {
+    db::Connection c(db_of(dir), true);
+    db::Table t;
+    if (!sql.empty())
+        t = db::query_sql(c, sql);
+    else if (what == "friction-drops")
+        t = db::query_friction_drops(c, pressure);
+    else if (what == "energies")
+        t = db::query_energies(c, pressure);
+    else if (what == "runs")
+        t = db::query_runs(c);
+    else
+        throw ConfigError("campaign query: unknown table '" + what +
+                          "' (expected friction-drops, energies, runs, or --sql)");
+    std::cout << db::format_table(t, format);
+    return 0;
+}
+
+int do_report(const std::string& dir) {
+    db_of(dir);
+    const char* env = std::getenv("GOUGE_REPORTS");
+    const std::string script =
+        std::string(env ? env : GOUGE_SOURCE_DIR "/reports") + "/make_report.py";
+    if (!fs::exists(script)) throw ConfigError(script + ": the report script is missing");
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + dir + "'";
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int rank = 0, ranks = 1;
+    const bool mpi = under_mpirun();
+    if (mpi) {
+        MPI_Init(&argc, &argv);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    }
+    CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
+    app.require_subcommand(1);
+    std::string file, dir, format = "table", what = "friction-drops", sql;
+    int jobs = 1, threads = 0;
+    double pressure = NAN;
+    auto* run = app.add_subcommand("run", "run (or resume) the campaign of FILE");
+    run->add_option("file", file, "campaign JSON")->required();
+    run->add_option("--workdir", dir, "campaign folder (default runs/<name>)");
+    run->add_option("--jobs", jobs, "runs at once on this machine")->check(CLI::PositiveNumber);
+    run->add_option("--threads-per-run", threads, "OpenMP threads per run (default cores / jobs)")
+        ->check(CLI::PositiveNumber);
+    auto* resume = app.add_subcommand("resume", "continue the campaign in DIR");
+    resume->add_option("dir", dir, "campaign folder")->required();
+    resume->add_option("--jobs", jobs, "runs at once on this machine")->check(CLI::PositiveNumber);
+    resume->add_option("--threads-per-run", threads, "OpenMP threads per run")
+        ->check(CLI::PositiveNumber);
+    auto* status = app.add_subcommand("status", "progress of the campaign in DIR");
+    status->add_option("dir", dir, "campaign folder")->required();
+    auto* query = app.add_subcommand("query", "tables from the results database");
+    query->add_option("dir", dir, "campaign folder")->required();
+    query->add_option("table", what, "friction-drops (default), energies, runs");
+    query->add_option("--pressure", pressure, "only this confining pressure (MPa)");
+    query->add_option("--format", format, "table, csv or json")
+        ->check(CLI::IsMember({"table", "csv", "json"}));
+    query->add_option("--sql", sql, "a read-only SQL query of your own");
+    auto* report = app.add_subcommand("report", "draw the paper's figures into DIR/report");
+    report->add_option("dir", dir, "campaign folder")->required();
+
+    int code = 0;
+    try {
+        app.parse(argc, argv);
+        if (*run)
+            code = do_run(file, dir, jobs, threads, rank, ranks);
+        else if (*resume)
+            code = do_run(dir + "/campaign.json", dir, jobs, threads, rank, ranks);
+        else if (rank > 0)
+            code = 0;
+        else if (*status)
+            code = do_status(dir);
+        else if (*query)
+            code = do_query(dir, what,
+                            std::isnan(pressure) ? std::nullopt : std::optional<double>(pressure),
+                            format, sql);
+        else if (*report)
+            code = do_report(dir);
+    } catch (const CLI::ParseError& e) {
+        code = app.exit(e) == 0 ? 0 : 2;
+    } catch (const ConfigError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        code = 2;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        code = 1;
+    }
+    if (mpi) MPI_Finalize();
+    return code;
+}

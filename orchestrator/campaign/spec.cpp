@@ -1,0 +1,202 @@
+#include "campaign/spec.hpp"
+
+#include "core/errors.hpp"
+#include "io/drive_reader.hpp"
+#include "io/json_reader.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+namespace gouge::campaign {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+Spec read_spec(const std::string& path) {
+    if (!fs::exists(path)) throw ConfigError(path + ": no such campaign file");
+    return parse_spec(read_json_file(path), path, fs::path(path).parent_path().string());
+}
+
+Spec parse_spec(const json& doc, const std::string& origin, const std::string& folder) {
+    JsonReader r(origin);
+    Spec s;
+    s.file = origin;
+    if (!r.object(doc, "",
+                  {"name", "description", "scene", "pressures_MPa", "consolidation", "shear",
+                   "vibration", "amplitudes", "vibration_times", "threads_per_run"}))
+        r.finish();
+    s.name = r.string(doc, "", "name", std::nullopt);
+    if (!s.name.empty() && s.name.find_first_of("/\\ ") != std::string::npos)
+        r.error("/name", doc.at("name"), "must be a plain name (no spaces or slashes)");
+    s.description = r.string(doc, "", "description", "");
+
+    const std::string scene = r.string(doc, "", "scene", std::nullopt);
+    if (!scene.empty()) {
+        fs::path sp(scene);
+        if (sp.is_relative()) sp = fs::path(folder) / sp;
+        if (!fs::exists(sp)) {
+            r.error("/scene", doc.at("scene"),
+                    "must name an existing scene file (" + sp.string() + ")");
+        } else {
+            try {
+                s.scene = read_json_file(sp.string());
+                s.scene_folder = sp.parent_path().string();
+                // Inline a particle file so the stored scene is self-contained.
+                if (s.scene.contains("particles") && s.scene["particles"].contains("file")) {
+                    fs::path pf(s.scene["particles"]["file"].get<std::string>());
+                    if (pf.is_relative()) pf = fs::path(s.scene_folder) / pf;
+                    s.scene["particles"]["file"] = fs::absolute(pf).string();
+                }
+            } catch (const ConfigError& e) {
+                r.error("/scene", e.what());
+            }
+        }
+    }
+
+    const json pressures = doc.value("pressures_MPa", json());
+    if (!pressures.is_array() || pressures.empty())
+        r.error("/pressures_MPa", pressures, "must be a non-empty list of pressures > 0 (MPa)");
+    for (size_t k = 0; pressures.is_array() && k < pressures.size(); ++k) {
+        const json& p = pressures[k];
+        if (!p.is_number() || p.get<double>() <= 0)
+            r.error("/pressures_MPa/" + std::to_string(k), p, "must be > 0 (MPa)");
+        else
+            s.pressures_mpa.push_back(p.get<double>());
+    }
+
+    const json c = doc.value("consolidation", json::object());
+    if (r.object(c, "/consolidation",
+                 {"servo_gain", "max_speed", "damping", "max_time", "tolerance", "kinetic_energy",
+                  "hold", "materials"})) {
+        auto& x = s.consolidation;
+        x.servo_gain = r.number(c, "/consolidation", "servo_gain", x.servo_gain, positive());
+        x.max_speed = r.number(c, "/consolidation", "max_speed", x.max_speed, positive("L0/t0"));
+        x.damping = r.number(c, "/consolidation", "damping", x.damping, non_negative("1/t0"));
+        x.max_time = r.number(c, "/consolidation", "max_time", x.max_time, positive("t0"));
+        x.tolerance = r.number(c, "/consolidation", "tolerance", x.tolerance, in_range(1e-6, 0.5));
+        x.kinetic_energy =
+            r.number(c, "/consolidation", "kinetic_energy", x.kinetic_energy, positive());
+        x.hold = r.number(c, "/consolidation", "hold", x.hold, non_negative("t0"));
+        if (c.contains("materials")) x.materials = c.at("materials");
+    }
+    const json sh = doc.value("shear", json::object());
+    if (r.object(sh, "/shear",
+                 {"velocity", "ramp_time", "duration", "damping", "servo_gain", "max_speed",
+                  "checkpoint_every", "sample_every", "materials"})) {
+        auto& x = s.shear;
+        x.velocity = r.number(sh, "/shear", "velocity", x.velocity, positive("L0/t0"));
+        x.ramp_time = r.number(sh, "/shear", "ramp_time", x.ramp_time, non_negative("t0"));
+        x.duration = r.number(sh, "/shear", "duration", x.duration, positive("t0"));
+        x.damping = r.number(sh, "/shear", "damping", x.damping, non_negative("1/t0"));
+        x.servo_gain = r.number(sh, "/shear", "servo_gain", x.servo_gain, positive());
+        x.max_speed = r.number(sh, "/shear", "max_speed", x.max_speed, positive("L0/t0"));
+        x.checkpoint_every =
+            r.number(sh, "/shear", "checkpoint_every", x.checkpoint_every, positive("t0"));
+        x.sample_every = r.integer(sh, "/shear", "sample_every", x.sample_every, 1);
+        if (sh.contains("materials")) x.materials = sh.at("materials");
+    }
+    const json v = doc.value("vibration", json::object());
+    if (r.object(v, "/vibration", {"frequency", "tau", "duration", "fork_lead"})) {
+        auto& x = s.vibration;
+        x.frequency = r.number(v, "/vibration", "frequency", x.frequency, positive("1/t0"));
+        x.tau = r.number(v, "/vibration", "tau", x.tau, positive("t0"));
+        x.duration = r.number(v, "/vibration", "duration", x.duration, non_negative("t0"));
+        x.fork_lead = r.number(v, "/vibration", "fork_lead", x.fork_lead, positive("t0"));
+        if (x.fork_lead < 10 * x.tau)
+            r.error("/vibration/fork_lead", v.value("fork_lead", json(x.fork_lead)),
+                    "must be >= 10 tau (" + std::to_string(10 * x.tau) +
+                        ") so that the drive starts below 1e-8 A");
+    }
+
+    const json amps = doc.value("amplitudes", json());
+    if (!amps.is_array() || amps.empty())
+        r.error("/amplitudes", amps, "must be a non-empty list of amplitudes >= 0 (L0)");
+    for (size_t k = 0; amps.is_array() && k < amps.size(); ++k) {
+        const json& a = amps[k];
+        if (!a.is_number() || a.get<double>() < 0 || a.get<double>() > 1.0)
+            r.error("/amplitudes/" + std::to_string(k), a, "must be in [0, 1] (L0)");
+        else
+            s.amplitudes.push_back(a.get<double>());
+    }
+    s.amplitudes.push_back(0.0);
+    std::sort(s.amplitudes.begin(), s.amplitudes.end());
+    s.amplitudes.erase(std::unique(s.amplitudes.begin(), s.amplitudes.end()), s.amplitudes.end());
+
+    // vibration_times: {"count": N, "after": T} for every pressure, or a list of
+    // {"pressure_MPa": P, "times": [...]} / {"pressure_MPa": P, "count": N, "after": T}.
+    const json vt = doc.value("vibration_times", json());
+    auto read_rule = [&](const json& o, const std::string& path, TimesRule& rule) {
+        if (o.contains("times")) {
+            const json& t = o.at("times");
+            if (!t.is_array() || t.empty())
+                r.error(path + "/times", t,
+                        "must be a non-empty list of times (t0 after the start of shear)");
+            for (size_t k = 0; t.is_array() && k < t.size(); ++k) {
+                if (!t[k].is_number() || t[k].get<double>() <= 0)
+                    r.error(path + "/times/" + std::to_string(k), t[k],
+                            "must be > 0 (t0 after the start of shear)");
+                else
+                    rule.listed.push_back(t[k].get<double>());
+            }
+        } else {
+            rule.count = static_cast<int>(r.integer(o, path, "count", std::nullopt, 1));
+            rule.after = r.number(o, path, "after", 1.0, positive("t0 after the start of shear"));
+        }
+    };
+    s.times.assign(s.pressures_mpa.size(), TimesRule{});
+    if (vt.is_object()) {
+        r.object(vt, "/vibration_times", {"count", "after", "times"});
+        TimesRule rule;
+        read_rule(vt, "/vibration_times", rule);
+        s.times.assign(s.pressures_mpa.size(), rule);
+    } else if (vt.is_array()) {
+        std::vector<bool> have(s.pressures_mpa.size(), false);
+        for (size_t k = 0; k < vt.size(); ++k) {
+            const std::string path = "/vibration_times/" + std::to_string(k);
+            if (!r.object(vt[k], path, {"pressure_MPa", "count", "after", "times"})) continue;
+            const double p = r.number(vt[k], path, "pressure_MPa", std::nullopt, positive("MPa"));
+            const auto it = std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), p);
+            if (it == s.pressures_mpa.end()) {
+                r.error(path + "/pressure_MPa", vt[k].at("pressure_MPa"),
+                        "must be one of /pressures_MPa");
+                continue;
+            }
+            read_rule(vt[k], path, s.times[it - s.pressures_mpa.begin()]);
+            have[it - s.pressures_mpa.begin()] = true;
+        }
+        for (size_t k = 0; k < have.size(); ++k)
+            if (!have[k])
+                r.error("/vibration_times",
+                        "no entry for pressure " + std::to_string(s.pressures_mpa[k]) + " MPa");
+    } else {
+        r.error("/vibration_times", vt,
+                "must be {\"count\": N, \"after\": T}, {\"times\": [...]} or a list of those with "
+                "pressure_MPa");
+    }
+    for (size_t k = 0; k < s.times.size(); ++k)
+        for (double t : s.times[k].listed)
+            if (t < s.vibration.fork_lead + s.shear.ramp_time * 0 || t + 0.1 > s.shear.duration)
+                r.error("/vibration_times",
+                        "time " + std::to_string(t) + " at " + std::to_string(s.pressures_mpa[k]) +
+                            " MPa must lie in [fork_lead, shear duration - 0.1] = [" +
+                            std::to_string(s.vibration.fork_lead) + ", " +
+                            std::to_string(s.shear.duration - 0.1) + "]");
+    s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));
+    r.finish();
+
+    for (const char* key : {"substrate_outer", "driver_outer"}) {
+        bool found = false;
+        for (const json& b : s.scene.value("boundary_sets", json::array()))
+            found = found || b.value("name", "") == key;
+        if (!found)
+            throw ConfigError(origin + ": /scene: the scene must define a boundary set named \"" +
+                              key + "\" (the outer sheet of the " +
+                              (std::string(key) == "driver_outer" ? "driving block" : "substrate") +
+                              ")");
+    }
+    s.canonical = doc;
+    s.canonical["scene"] = s.scene;  // hash the scene's content, not its path
+    return s;
+}
+
+}  // namespace gouge::campaign

@@ -1,0 +1,57 @@
+#pragma once
+// A campaign: the paper's study as data (campaigns/README.md documents every key). Parsed once
+// and validated; every problem is reported with the file, the JSON path and what was expected.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gouge::campaign {
+
+struct Consolidation {
+    double servo_gain = 1e-6, max_speed = 2.0, damping = 100.0;
+    double max_time = 20.0;  // t0; not settling by then fails the run
+    double tolerance = 0.01, kinetic_energy = 1e-7, hold = 0.05;
+    nlohmann::json materials;  // optional override during consolidation (null: the scene's)
+};
+
+struct Shear {
+    double velocity = 0.004, ramp_time = 0.5, duration = 20.0, damping = 0.0;
+    double servo_gain = 1e-6, max_speed = 0.1, checkpoint_every = 2.0;
+    std::int64_t sample_every = 100;
+    nlohmann::json materials;  // optional: the materials for shear (null: the scene's)
+};
+
+struct VibrationSpec {
+    double frequency = 1000.0, tau = 0.01, duration = 0.02;
+    double fork_lead = 0.1;  // fork at t' - fork_lead (the drive is < 1e-8 A there)
+};
+
+// Vibration times per pressure: listed, or picked from the reference's mu(t).
+struct TimesRule {
+    std::vector<double> listed;  // empty: pick
+    int count = 0;
+    double after = 0.0;  // earliest t' as time after the start of shear (t0)
+};
+
+struct Spec {
+    std::string name, description;
+    std::string file;      // where it was read from
+    nlohmann::json scene;  // the scene document, particle files resolved
+    std::string scene_folder;
+    std::vector<double> pressures_mpa;
+    Consolidation consolidation;
+    Shear shear;
+    VibrationSpec vibration;
+    std::vector<double> amplitudes;  // L0; 0 (the control) is always added
+    std::vector<TimesRule> times;    // one per pressure
+    int threads_per_run = 0;         // 0: cores / jobs
+    nlohmann::json canonical;        // the whole spec, canonical, for hashing
+};
+
+Spec read_spec(const std::string& path);
+Spec parse_spec(const nlohmann::json& doc, const std::string& origin, const std::string& folder);
+
+}  // namespace gouge::campaign

@@ -1,0 +1,339 @@
+#include "farm/scheduler.hpp"
+
+#include "core/errors.hpp"
+#include "io/run_file.hpp"
+#include "measure/measures.hpp"
+#include "plan/pick_times.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <unistd.h>
+
+namespace gouge::farm {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct PressureState {
+    double p = 0;
+    size_t index = 0;
+    std::string consolidate, reference;
+    std::vector<double> t_prime;  // absolute, once known
+};
+
+double provenance_time(const db::RunRow& r, db::Store& store) {
+    db::Statement s(store.connection(), "SELECT provenance_json FROM runs WHERE id = ?");
+    s.bind(1, r.id);
+    if (!s.step()) return NAN;
+    const json p = json::parse(s.text(0), nullptr, false);
+    return p.is_object() ? p.value("time_end", NAN) : NAN;
+}
+
+}  // namespace
+
+Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db::Store& store,
+                     int campaign_id, Farm& farm, std::ostream& log) {
+    (void)campaign_id;
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    auto last_line = start - std::chrono::seconds(60);
+    const bool tty = isatty(STDERR_FILENO) != 0;
+
+    std::vector<PressureState> pressures;
+    std::map<std::string, db::RunRow> rows;
+    auto refresh = [&] {
+        rows.clear();
+        for (const auto& r : store.runs()) rows[r.id] = r;
+    };
+    refresh();
+    for (size_t k = 0; k < spec.pressures_mpa.size(); ++k) {
+        PressureState ps;
+        ps.p = spec.pressures_mpa[k];
+        ps.index = k;
+        for (const auto& [id, r] : rows) {
+            if (std::abs(r.pressure_mpa - ps.p) > 1e-9) continue;
+            if (r.kind == "consolidate") ps.consolidate = id;
+            if (r.kind == "reference") ps.reference = id;
+        }
+        pressures.push_back(ps);
+    }
+
+    std::set<std::string> in_flight;
+    std::map<std::string, int> fork_attempts;
+    std::set<std::string> fork_failed;
+    Outcome out;
+
+    auto submit = [&](json job, const std::string& key) {
+        job["key"] = key;
+        farm.submit(job);
+        in_flight.insert(key);
+        if (job.contains("run")) store.mark_running(job["run"]);
+        log << "[info] start " << key << "\n";
+    };
+
+    // Absolute vibration times of a pressure, once its reference is done.
+    auto vibration_times = [&](PressureState& ps) -> bool {
+        if (!ps.t_prime.empty()) return true;
+        const db::RunRow& ref = rows.at(ps.reference);
+        const db::RunRow& con = rows.at(ps.consolidate);
+        if (ref.state != "done") return false;
+        const double t0 = provenance_time(con, store);
+        const campaign::TimesRule& rule = spec.times[ps.index];
+        if (!rule.listed.empty()) {
+            for (double t : rule.listed) ps.t_prime.push_back(t0 + t);
+        } else {
+            const Series series = read_series(layout.absolute(ref.output));
+            const double t_end = series.column("time").back();
+            const plan::PickResult picked = plan::pick_vibration_times(
+                series, t0 + rule.after, t_end - plan::window_end(spec, 0.0) - 0.01, rule.count);
+            log << "[info] " << ps.p
+                << " MPa: " << (picked.stick_slip ? "stick-slip" : "steady sliding") << " ("
+                << picked.slips << " slips); vibration times:";
+            for (double t : picked.times) log << " " << t;
+            log << "\n";
+            ps.t_prime = picked.times;
+            if (static_cast<int>(ps.t_prime.size()) < rule.count)
+                log << "[warn] " << ps.p << " MPa: only " << ps.t_prime.size() << " of "
+                    << rule.count << " vibration times could be picked\n";
+        }
+        // Record t' on the perturbed rows.
+        for (auto& [id, r] : rows) {
+            if (r.kind != "perturbed" || std::abs(r.pressure_mpa - ps.p) > 1e-9 ||
+                !r.vibration_index)
+                continue;
+            if (*r.vibration_index < static_cast<int>(ps.t_prime.size())) {
+                db::Statement s(store.connection(), "UPDATE runs SET t_prime = ? WHERE id = ?");
+                s.bind_all({ps.t_prime[*r.vibration_index], id}).run();
+            }
+        }
+        refresh();
+        return true;
+    };
+
+    auto fork_ready = [&](const PressureState& ps, int i) {
+        const auto f = store.fork_point(ps.reference, i);
+        return f && fs::exists(layout.absolute(f->checkpoint));
+    };
+
+    auto schedule = [&]() {
+        for (PressureState& ps : pressures) {
+            if (static_cast<int>(in_flight.size()) >= farm.slots()) return;
+            const db::RunRow& con = rows.at(ps.consolidate);
+            const db::RunRow& ref = rows.at(ps.reference);
+            if (con.state == "pending" && !in_flight.count(con.id)) {
+                submit({{"kind", "consolidate"},
+                        {"run", con.id},
+                        {"pressure", ps.p},
+                        {"out", layout.run_file(con.id)}},
+                       con.id);
+                continue;
+            }
+            if (con.state != "done") continue;
+            const double t0 = provenance_time(con, store);
+            if (ref.state == "pending" && !in_flight.count(ref.id)) {
+                std::string resume = layout.absolute(ref.checkpoint);
+                if (!resume.empty() && !fs::exists(resume)) resume.clear();
+                submit({{"kind", "reference"},
+                        {"run", ref.id},
+                        {"pressure", ps.p},
+                        {"start", layout.absolute(con.output)},
+                        {"resume", resume},
+                        {"until", t0 + spec.shear.duration},
+                        {"out", layout.run_file(ref.id)},
+                        {"checkpoint_prefix", layout.checkpoint_prefix(ref.id)}},
+                       ref.id);
+                continue;
+            }
+            if (ref.state != "done" || !vibration_times(ps)) continue;
+            for (int i = 0; i < static_cast<int>(ps.t_prime.size()); ++i) {
+                if (static_cast<int>(in_flight.size()) >= farm.slots()) return;
+                const std::string fkey =
+                    "fork:" + ps.reference.substr(0, 16) + ":" + std::to_string(i);
+                if (!fork_ready(ps, i)) {
+                    if (in_flight.count(fkey) || fork_failed.count(fkey)) continue;
+                    json cps = json::array();
+                    for (const auto& e : fs::directory_iterator(layout.run_dir(ps.reference))) {
+                        const std::string name = e.path().filename().string();
+                        if (name.rfind("cp_", 0) != 0 || e.path().extension() != ".h5") continue;
+                        const double step = std::stod(name.substr(3, 12));
+                        cps.push_back(
+                            {{"path", e.path().string()},
+                             {"time",
+                              step * spec.scene.value("run", json::object()).value("dt", 1.5e-5)}});
+                    }
+                    submit({{"kind", "fork"},
+                            {"reference", ps.reference},
+                            {"index", i},
+                            {"pressure", ps.p},
+                            {"start", layout.absolute(con.output)},
+                            {"checkpoints", cps},
+                            {"t_prime", ps.t_prime[i]},
+                            {"fork_time", ps.t_prime[i] - spec.vibration.fork_lead},
+                            {"out", layout.fork_file(ps.reference, i)}},
+                           fkey);
+                    continue;
+                }
+                const auto f = store.fork_point(ps.reference, i);
+                const db::RunRow* control = nullptr;
+                for (const auto& [id, r] : rows)
+                    if (r.kind == "perturbed" && r.parent == ps.reference &&
+                        r.vibration_index == i && r.amplitude && *r.amplitude == 0.0)
+                        control = &r;
+                for (const auto& [id, r] : rows) {
+                    if (static_cast<int>(in_flight.size()) >= farm.slots()) return;
+                    if (r.kind != "perturbed" || r.parent != ps.reference || r.vibration_index != i)
+                        continue;
+                    if (r.state != "pending" || in_flight.count(id)) continue;
+                    const bool is_control = *r.amplitude == 0.0;
+                    if (!is_control && (!control || control->state != "done")) continue;
+                    submit({{"kind", "perturbed"},
+                            {"run", id},
+                            {"pressure", ps.p},
+                            {"start", layout.absolute(f->checkpoint)},
+                            {"amplitude", *r.amplitude},
+                            {"t_prime", ps.t_prime[i]},
+                            {"index", i},
+                            {"out", layout.run_file(id)}},
+                           id);
+                }
+            }
+        }
+    };
+
+    auto handle = [&](const json& e) {
+        const std::string key = e.value("key", "");
+        const std::string event = e.value("event", "");
+        const std::string kind = e.value("kind", "");
+        if (event == "progress") {
+            if (e.contains("job") && e["job"].contains("run"))
+                store.set_progress(e["job"]["run"], e.value("progress", 0.0),
+                                   e.contains("checkpoint") ? layout.relative(e["checkpoint"])
+                                                            : "");
+            return;
+        }
+        in_flight.erase(key);
+        if (event == "failed") {
+            const bool transient = e.value("transient", false);
+            log << "[error] " << key << " failed: " << e.value("error", "") << "\n";
+            if (kind == "fork") {
+                if (!transient || ++fork_attempts[key] >= 2) fork_failed.insert(key);
+                return;
+            }
+            const auto row = store.run(e.at("run"));
+            store.mark_failed(e.at("run"), e.value("error", ""),
+                              transient && row && row->attempts < 2);
+            refresh();
+            return;
+        }
+        if (kind == "fork") {
+            db::ForkPoint f;
+            f.reference_id = e.at("reference");
+            f.vibration_index = e.at("index");
+            f.t_prime = e.at("t_prime");
+            f.fork_time = e.at("fork_time");
+            f.checkpoint = layout.relative(e.at("out"));
+            const Series ref = read_series(layout.absolute(rows.at(f.reference_id).output));
+            const auto& t = ref.column("time");
+            size_t best = 0;
+            for (size_t k = 0; k < t.size(); ++k)
+                if (std::abs(t[k] - f.t_prime) < std::abs(t[best] - f.t_prime)) best = k;
+            f.mu = ref.column("mu")[best];
+            f.shear_stress = ref.column("shear_stress")[best];
+            store.set_fork_point(f);
+            log << "[info] done " << key << "\n";
+            return;
+        }
+        const std::string run = e.at("run");
+        std::optional<db::Measures> m;
+        if (kind == "perturbed") {
+            const db::RunRow& row = rows.at(run);
+            const double t_prime = e.at("t_prime");
+            const Series pert = read_series(e.at("out"));
+            Series control = pert;
+            if (*row.amplitude != 0.0) {
+                for (const auto& [id, r] : rows)
+                    if (r.kind == "perturbed" && r.parent == row.parent &&
+                        r.vibration_index == row.vibration_index && *r.amplitude == 0.0)
+                        control = read_series(layout.absolute(r.output));
+            }
+            m = measure::compare(pert, control, plan::window_begin(spec, t_prime),
+                                 plan::window_end(spec, t_prime), row.pressure_mpa * 150.0);
+        }
+        json prov = e.value("provenance", json::object());
+        prov["time_end"] = e.value("time_end", NAN);
+        store.mark_done(run, layout.relative(e.at("out")), e.value("seconds", 0.0),
+                        e.value("steps", 0), e.value("particles", 0), prov, m);
+        log << "[info] done " << key << " (" << e.value("seconds", 0.0) << " s)";
+        if (m)
+            log << " friction drop " << m->friction_drop << ", energy release "
+                << m->energy_release;
+        log << "\n";
+        refresh();
+    };
+
+    auto status_line = [&](bool force) {
+        const auto now = clock::now();
+        if (!force && now - last_line < std::chrono::seconds(tty ? 1 : 10)) return;
+        last_line = now;
+        std::map<std::string, int> by_state;
+        for (const auto& [id, r] : rows) ++by_state[r.state];
+        const double total = static_cast<double>(rows.size());
+        const double done = by_state["done"];
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "[progress] %d/%d runs done, %d running, %d failed, %.0f s",
+                      static_cast<int>(done), static_cast<int>(total),
+                      static_cast<int>(in_flight.size()), by_state["failed"], elapsed);
+        log << line << "\n";
+        log.flush();
+    };
+
+    while (true) {
+        schedule();
+        if (in_flight.empty()) break;
+        for (const json& e : farm.events(1.0)) handle(e);
+        status_line(false);
+    }
+    refresh();
+    status_line(true);
+
+    const double dt = spec.scene.value("run", json::object()).value("dt", 1.5e-5);
+    for (const auto& [id, r] : rows) {
+        if (r.state == "done")
+            ++out.done;
+        else if (r.state == "failed")
+            ++out.failed;
+        else
+            ++out.blocked;
+        if (r.state != "done") continue;
+        out.particle_steps += static_cast<double>(r.steps) * r.particles;
+        if (r.kind != "perturbed")  // the naive campaign needs these too
+            out.naive_particle_steps += static_cast<double>(r.steps) * r.particles;
+        if (r.kind == "perturbed" && r.t_prime) {
+            // naive: shear from the consolidated state to the end of the window
+            const PressureState* ps = nullptr;
+            for (const auto& q : pressures)
+                if (q.reference == r.parent) ps = &q;
+            const double t0 = ps ? provenance_time(rows.at(ps->consolidate), store) : 0;
+            out.naive_particle_steps +=
+                (plan::window_end(spec, *r.t_prime) - t0) / dt * r.particles;
+        }
+    }
+    // Fork catch-up from the nearest reference checkpoint.
+    for (const auto& ps : pressures)
+        for (size_t i = 0; i < ps.t_prime.size(); ++i) {
+            const double lead = std::fmod(ps.t_prime[i] - spec.vibration.fork_lead -
+                                              provenance_time(rows.at(ps.consolidate), store),
+                                          spec.shear.checkpoint_every);
+            out.particle_steps += lead / dt * rows.at(ps.reference).particles;
+        }
+    return out;
+}
+
+}  // namespace gouge::farm

@@ -1,0 +1,69 @@
+#include "measure/measures.hpp"
+
+#include "core/errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace gouge::measure {
+
+db::Measures compare(const Series& pert, const Series& ref, double wb, double we, double sigma_n) {
+    const auto& tp = pert.column("time");
+    const auto& sp = pert.column("step");
+    const auto& sr = ref.column("step");
+    std::map<double, size_t> ref_at;  // step -> row
+    for (size_t k = 0; k < sr.size(); ++k) ref_at[sr[k]] = k;
+    const auto &mu_p = pert.column("mu"), &mu_r = ref.column("mu");
+    const auto &k_p = pert.column("kinetic_energy"), &k_r = ref.column("kinetic_energy");
+    const auto &rs_p = pert.column("slip_stick_ratio"), &rs_r = ref.column("slip_stick_ratio");
+    const auto& drive = pert.column("drive_x");
+    const auto& thick = pert.column("thickness");
+
+    db::Measures m;
+    m.window_begin = wb;
+    m.window_end = we;
+    m.friction_drop = -std::numeric_limits<double>::infinity();
+    double mu_min = std::numeric_limits<double>::infinity();
+    bool first = true;
+    size_t paired = 0;
+    double prev_t = NAN, prev_drive = NAN;
+    m.rs_peak = m.rs_ref_peak = 0;
+    for (size_t k = 0; k < tp.size(); ++k) {
+        const double t = tp[k];
+        if (t < wb - 1e-12 || t > we + 1e-12) continue;
+        const auto it = ref_at.find(sp[k]);
+        if (it == ref_at.end()) continue;
+        const size_t j = it->second;
+        if (first) {
+            m.mu_start = mu_r[j];
+            m.friction_drop_start = mu_p[k];
+            first = false;
+        }
+        ++paired;
+        m.friction_drop = std::max(m.friction_drop, mu_r[j] - mu_p[k]);
+        mu_min = std::min(mu_min, mu_p[k]);
+        if (std::isfinite(rs_p[k])) m.rs_peak = std::max(m.rs_peak, rs_p[k]);
+        if (std::isfinite(rs_r[j])) m.rs_ref_peak = std::max(m.rs_ref_peak, rs_r[j]);
+        m.rs_final = rs_p[k];
+        if (std::isfinite(prev_t) && t > prev_t) {
+            const double dt = t - prev_t;
+            const double gammadot = (drive[k] - prev_drive) / dt / thick[k];
+            const double dk = k_p[k] - k_r[j];
+            m.energy_release += dk * gammadot * dt;
+            m.energy_integral += dk * dt;
+        }
+        prev_t = t;
+        prev_drive = drive[k];
+    }
+    if (paired < 2)
+        throw NumericalError("measures: the perturbed and reference series share " +
+                             std::to_string(paired) + " samples in the window [" +
+                             std::to_string(wb) + ", " + std::to_string(we) + "]");
+    m.friction_drop_start -= mu_min;
+    m.stress_drop = m.friction_drop * sigma_n;
+    return m;
+}
+
+}  // namespace gouge::measure

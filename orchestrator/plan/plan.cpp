@@ -1,0 +1,140 @@
+#include "plan/plan.hpp"
+
+#include "io/run_file.hpp"
+
+#include <filesystem>
+
+namespace gouge::plan {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string Layout::relative(const std::string& path) const {
+    return fs::relative(path, dir).string();
+}
+std::string Layout::absolute(const std::string& rel) const {
+    return rel.empty() ? rel : (fs::path(dir) / rel).string();
+}
+
+std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
+    std::vector<db::RunRow> rows;
+    const json scene_hash = canonical_hash(spec.scene);
+    for (size_t pi = 0; pi < spec.pressures_mpa.size(); ++pi) {
+        const double p = spec.pressures_mpa[pi];
+        db::RunRow c;
+        c.kind = "consolidate";
+        c.pressure_mpa = p;
+        json cp = {{"kind", c.kind},
+                   {"pressure_mpa", p},
+                   {"scene", scene_hash},
+                   {"consolidation", spec.canonical.value("consolidation", json::object())}};
+        c.params_json = cp.dump();
+        c.id = canonical_hash(cp) + canonical_hash(json{{"salt", cp}});
+        rows.push_back(c);
+
+        db::RunRow r;
+        r.kind = "reference";
+        r.pressure_mpa = p;
+        r.parent = c.id;
+        json rp = {{"kind", r.kind},
+                   {"parent", c.id},
+                   {"shear", spec.canonical.value("shear", json::object())}};
+        r.params_json = rp.dump();
+        r.id = canonical_hash(rp) + canonical_hash(json{{"salt", rp}});
+        rows.push_back(r);
+
+        const campaign::TimesRule& rule = spec.times[pi];
+        const int n = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
+        for (int i = 0; i < n; ++i) {
+            for (double a : spec.amplitudes) {
+                db::RunRow q;
+                q.kind = "perturbed";
+                q.pressure_mpa = p;
+                q.parent = r.id;
+                q.vibration_index = i;
+                q.amplitude = a;
+                json times = rule.listed.empty()
+                                 ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
+                                 : json{{"listed", rule.listed[i]}};
+                json qp = {{"kind", q.kind},
+                           {"parent", r.id},
+                           {"time", times},
+                           {"amplitude", a},
+                           {"vibration", spec.canonical.value("vibration", json::object())}};
+                q.params_json = qp.dump();
+                q.id = canonical_hash(qp) + canonical_hash(json{{"salt", qp}});
+                rows.push_back(q);
+            }
+        }
+    }
+    return rows;
+}
+
+json consolidation_scene(const campaign::Spec& spec, double p) {
+    json scene = spec.scene;
+    const double sigma = p * 150.0;  // 1 MPa = 150 model stress units
+    for (json& b : scene["boundary_sets"]) {
+        const std::string name = b.value("name", "");
+        if (name != "substrate_outer" && name != "driver_outer") continue;
+        b.erase("x");
+        b.erase("z");
+        b["y"] = {{"servo",
+                   {{"stress", sigma},
+                    {"push", name == "substrate_outer" ? "+" : "-"},
+                    {"gain", spec.consolidation.servo_gain},
+                    {"max_speed", spec.consolidation.max_speed}}}};
+    }
+    scene["damping"] = spec.consolidation.damping;
+    if (!spec.consolidation.materials.is_null()) scene["materials"] = spec.consolidation.materials;
+    json& run = scene["run"];
+    const double dt = run.value("dt", 1.5e-5);
+    run.erase("until");
+    run["steps"] = static_cast<std::int64_t>(spec.consolidation.max_time / dt);
+    run["settle"] = {{"stress", sigma},
+                     {"tolerance", spec.consolidation.tolerance},
+                     {"kinetic_energy", spec.consolidation.kinetic_energy},
+                     {"hold", spec.consolidation.hold}};
+    json& obs = scene["observe"];
+    obs["stress_set"] = "driver_outer";
+    obs["bottom_set"] = "substrate_outer";
+    return scene;
+}
+
+json shear_patch(const campaign::Spec& spec, double p) {
+    json patch = {
+        {"damping", spec.shear.damping},
+        {"boundary_sets",
+         {{{"name", "substrate_outer"}},
+          {{"name", "driver_outer"},
+           {"x", {{"velocity", spec.shear.velocity}, {"ramp_time", spec.shear.ramp_time}}},
+           {"y",
+            {{"servo",
+              {{"stress", p * 150.0},
+               {"push", "-"},
+               {"gain", spec.shear.servo_gain},
+               {"max_speed", spec.shear.max_speed}}}}}}}}};
+    if (!spec.shear.materials.is_null()) patch["materials"] = spec.shear.materials;
+    return patch;
+}
+
+double window_begin(const campaign::Spec& spec, double t_prime) {
+    return t_prime - 4 * spec.vibration.tau;
+}
+double window_end(const campaign::Spec& spec, double t_prime) {
+    return t_prime + spec.vibration.duration + 4 * spec.vibration.tau;
+}
+
+json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime) {
+    return {{"boundary_sets",
+             {{{"name", "substrate_outer"},
+               {"y",
+                {{"vibration",
+                  {{"amplitude", amplitude},
+                   {"frequency", spec.vibration.frequency},
+                   {"tau", spec.vibration.tau},
+                   {"duration", spec.vibration.duration},
+                   {"t_prime", t_prime}}}}}}}},
+            {"dense_windows", {{window_begin(spec, t_prime), window_end(spec, t_prime)}}}};
+}
+
+}  // namespace gouge::plan

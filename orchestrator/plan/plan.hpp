@@ -1,0 +1,44 @@
+#pragma once
+// The stage graph of a campaign: consolidate (once per pressure) -> reference shear -> fork points
+// (checkpoints at t' - fork_lead) -> perturbed runs (every vibration time x amplitude, the
+// amplitude-0 control first) -> measures. Runs are rows of the database, identified by the hash
+// of their canonical parameters; fork points are derived jobs.
+
+#include "campaign/spec.hpp"
+#include "db/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gouge::plan {
+
+std::vector<db::RunRow> plan_runs(const campaign::Spec& spec);
+
+// Folder layout of a campaign.
+struct Layout {
+    std::string dir;
+    std::string db() const { return dir + "/campaign.db"; }
+    std::string spec() const { return dir + "/campaign.json"; }
+    std::string lock() const { return dir + "/.lock"; }
+    std::string run_dir(const std::string& id) const { return dir + "/runs/" + id.substr(0, 16); }
+    std::string run_file(const std::string& id) const { return run_dir(id) + "/run.h5"; }
+    std::string checkpoint_prefix(const std::string& id) const { return run_dir(id) + "/cp"; }
+    std::string fork_file(const std::string& ref_id, int index) const {
+        return dir + "/forks/" + ref_id.substr(0, 16) + "_" + std::to_string(index) + ".h5";
+    }
+    std::string relative(const std::string& path) const;
+    std::string absolute(const std::string& rel) const;
+};
+
+// The scene of a consolidation run at pressure p (servos on both outer sheets, settle rule).
+nlohmann::json consolidation_scene(const campaign::Spec& spec, double pressure_mpa);
+// The patch that turns a consolidated state into the reference shear.
+nlohmann::json shear_patch(const campaign::Spec& spec, double pressure_mpa);
+// The patch of a perturbed run: the substrate's outer sheet vibrates, W sampled at every step.
+nlohmann::json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime);
+double window_begin(const campaign::Spec& spec, double t_prime);
+double window_end(const campaign::Spec& spec, double t_prime);
+
+}  // namespace gouge::plan
