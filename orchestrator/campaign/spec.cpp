@@ -30,8 +30,14 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
         r.error("/name", doc.at("name"), "must be a plain name (no spaces or slashes)");
     s.description = r.string(doc, "", "description", "");
 
-    const std::string scene = r.string(doc, "", "scene", std::nullopt);
-    if (!scene.empty()) {
+    // The scene: a file (relative to the campaign file) or the scene document itself (as in the
+    // campaign folder's own copy, which is self-contained).
+    const bool inline_scene = doc.contains("scene") && doc.at("scene").is_object();
+    const std::string scene = inline_scene ? "" : r.string(doc, "", "scene", std::nullopt);
+    if (inline_scene) {
+        s.scene = doc.at("scene");
+        s.scene_folder = folder;
+    } else if (!scene.empty()) {
         fs::path sp(scene);
         if (sp.is_relative()) sp = fs::path(folder) / sp;
         if (!fs::exists(sp)) {

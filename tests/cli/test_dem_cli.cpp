@@ -71,7 +71,8 @@ TEST_F(DemCli, RunsAScene_WritesARunFile_AndInspectDescribesIt) {
 
 TEST_F(DemCli, RunFileHasAnXdmfSidecarForParaView) {
     const std::string out = (dir / "view.h5").string();
-    ASSERT_EQ(run_command(dem + " run " + scene_file(small_scene()) + " --out " + out).exit_code, 0);
+    ASSERT_EQ(run_command(dem + " run " + scene_file(small_scene()) + " --out " + out).exit_code,
+              0);
     std::ifstream in(dir / "view.xmf");
     std::stringstream text;
     text << in.rdbuf();
@@ -93,17 +94,17 @@ TEST_F(DemCli, CheckpointAtTimesAndForkWithADrivePatch) {
     write_text(dir / "vib.json",
                R"({"boundary_sets": [{"name": "bottom", "y": {"vibration": {"amplitude": 1e-4,
                    "frequency": 1000, "tau": 0.0005, "duration": 0.001, "t_prime": 0.0025}}}]})");
-    const CommandResult f = run_command(dem + " run --restart " + cp1 + " --drive " +
-                                        (dir / "vib.json").string() + " --out " +
-                                        (dir / "fork.h5").string() + " --steps 100");
+    const CommandResult f =
+        run_command(dem + " run --restart " + cp1 + " --drive " + (dir / "vib.json").string() +
+                    " --out " + (dir / "fork.h5").string() + " --steps 100");
     ASSERT_EQ(f.exit_code, 0) << f.out;
     EXPECT_NE(run_command(dem + " inspect " + (dir / "fork.h5").string()).out.find("step 200"),
               std::string::npos);
     // A patch naming an unknown set is bad input.
     write_text(dir / "bad.json", R"({"boundary_sets": [{"name": "nowhere"}]})");
-    const CommandResult b = run_command(dem + " run --restart " + cp1 + " --drive " +
-                                        (dir / "bad.json").string() + " --out " +
-                                        (dir / "bad.h5").string() + " --steps 10");
+    const CommandResult b =
+        run_command(dem + " run --restart " + cp1 + " --drive " + (dir / "bad.json").string() +
+                    " --out " + (dir / "bad.h5").string() + " --steps 10");
     EXPECT_EQ(b.exit_code, 2);
     EXPECT_NE(b.out.find("/boundary_sets/0/name = \"nowhere\": must name a boundary set"),
               std::string::npos)

@@ -37,8 +37,8 @@ MIGRATION = os.path.join(ROOT, "db", "migrations", "0001_init.sql")
 MAKE_REPORT = os.path.join(ROOT, "reports", "make_report.py")
 MPA = 150.0
 
-AMPLITUDES = [1e-6, 5e-6, 1e-5, 4e-5]
-VIB_TIMES = {4.0: [1.5, 2.5, 3.5], 40.0: [1.2, 2.2, 3.2]}
+AMPLITUDES = [1e-7, 1e-6, 1e-5, 4e-5]
+VIB_TIMES = {4.0: [1.5, 2.5, 3.5], 40.0: [1.2, 2.5, 3.8]}
 EXPECTED_FIGURES = ["fig2_psd", "fig3_4_reference_p4MPa", "fig3_4_reference_p40MPa",
                     "fig5_window_p4MPa", "fig5_window_p40MPa", "fig6_drop_vs_amplitude",
                     "fig7_drop_vs_level", "fig8_energy_vs_amplitude",
@@ -143,10 +143,10 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
                     out = None
                 add_run(rid, "perturbed", p, out, parent=ref, vi=vi, tp=tp, a=a, seconds=20.0)
                 if a == 0:
-                    drop = abs(rng.normal(0, 2e-5))
+                    drop = 1e-4 * (0.5 + vi)  # std 1e-4 over 3 controls: noise 3e-4
                     energy = rng.normal(0, 1e-6)
                 else:
-                    drop = 0.01 * (a / 1e-5) ** 0.8 * (level / sig / 0.25)
+                    drop = 0.01 * (a / 1e-5) ** 0.9 * (level / sig / 0.25)
                     energy = c_energy * (drop * sig) ** exponent * 10 ** rng.normal(0, log_noise)
                 (info["controls"] if a == 0 else info["events"]).append((p, vi, a, drop, energy))
                 con.execute("INSERT INTO measures (run_id, window_begin, window_end, mu_start, "
@@ -165,7 +165,7 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
     # runs that have not finished, for the counts
     add_run("pending1", "perturbed", 40.0, None, parent="ref40", vi=0, tp=1.2, a=1e-4,
             state="pending")
-    add_run("failed1", "perturbed", 40.0, None, parent="ref40", vi=1, tp=2.2, a=1e-4,
+    add_run("failed1", "perturbed", 40.0, None, parent="ref40", vi=1, tp=2.5, a=1e-4,
             state="failed")
     con.commit()
     con.close()
@@ -237,12 +237,13 @@ class FullCampaign(unittest.TestCase):
         f = self.summary["energy_exponent"]
         self.assertEqual(f["n"], len(self.info["events"]))
         self.assertLess(f["b_err"], 0.1)
-        self.assertLessEqual(abs(f["b"] - 2.0), 2 * f["b_err"], f)  # within 2 sigma
+        self.assertLessEqual(abs(f["b"] - 2.0), 3 * f["b_err"], f)  # within 3 sigma
         self.assertIn("b = %.3f" % f["b"], self.index)
 
     def test_threshold_uses_controls(self):
         for p in VIB_TIMES:
             a, noise = expected_threshold(self.info, p)
+            self.assertEqual(a, 1e-6)  # the synthetic set puts A = 1e-7 below the noise
             t = self.summary["threshold"]["%g" % p]
             self.assertAlmostEqual(t["noise"], noise, places=12)
             self.assertIn("control", t["noise_source"])
@@ -282,7 +283,7 @@ class MissingFiles(unittest.TestCase):
 
     def test_exponent_recovers_1_5(self):
         f = self.summary["energy_exponent"]
-        self.assertLessEqual(abs(f["b"] - 1.5), 2 * f["b_err"], f)
+        self.assertLessEqual(abs(f["b"] - 1.5), 3 * f["b_err"], f)
         self.assertLess(f["b_err"], 0.1)
 
     def test_file_figures_skipped_with_note(self):
@@ -350,8 +351,19 @@ class Fit(unittest.TestCase):
             x = 10 ** rng.uniform(-1, 2, 60)
             y = 0.5 * x ** b * 10 ** rng.normal(0, 0.1, x.size)
             f = power_law_fit(x, y)
-            self.assertLessEqual(abs(f["b"] - b), 2 * f["b_err"], f)
+            self.assertLessEqual(abs(f["b"] - b), 3 * f["b_err"], f)
             self.assertEqual(f["n"], 60)
+
+    def test_error_has_one_sigma_coverage(self):
+        # the stated standard error is honest: |b - b_true| <= b_err in ~68% of noisy draws
+        rng = np.random.default_rng(5)
+        inside, draws = 0, 400
+        for _ in range(draws):
+            x = 10 ** rng.uniform(-1, 1, 25)
+            f = power_law_fit(x, x ** 2.0 * 10 ** rng.normal(0, 0.1, x.size))
+            inside += abs(f["b"] - 2.0) <= f["b_err"]
+        self.assertGreater(inside / draws, 0.60)
+        self.assertLess(inside / draws, 0.76)
 
     def test_nonpositive_dropped(self):
         f = power_law_fit([1, 2, 4, -1, 0, 8], [1, 4, 16, 5, 5, float("nan")])

@@ -89,7 +89,8 @@ TEST(ShearedLayer, HcpSheetsAreExact_35ARow_ThreeRowsAcrossLz) {
     for (Index b = 0; b < bonds.size(); ++b) ++count[bonds.i[b]], ++count[bonds.j[b]];
     for (Index i = 0; i < p.size(); ++i) {
         if (p.group[i].kind != Kind::roughness) continue;
-        const bool wall = p.x(2, i) - p.radius[i] < 1e-6 || p.x(2, i) + p.radius[i] > spec.lz - 1e-6;
+        const bool wall =
+            p.x(2, i) - p.radius[i] < 1e-6 || p.x(2, i) + p.radius[i] > spec.lz - 1e-6;
         EXPECT_GE(count[i] + (wall ? 1 : 0), 3) << "roughness particle " << p.id[i];
     }
 }

@@ -1,0 +1,187 @@
+// `campaign` end to end on the smoke study: the table of friction drops, resume after kill -9,
+// the MPI farm, bad campaign files, the folder lock. One uninterrupted run is shared by the tests.
+
+#include "support/command.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/file.h>
+#include <thread>
+
+using namespace gouge::test;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string bin = std::string(GOUGE_BINARY_DIR) + "/bin/campaign";
+const std::string smoke = std::string(GOUGE_SOURCE_DIR) + "/campaigns/smoke.json";
+
+json drops(const fs::path& dir) {
+    const CommandResult r =
+        run_command(bin + " query " + dir.string() + " friction-drops --format json");
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return json::parse(r.out);
+}
+
+class Campaign : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        root = new fs::path(scratch_dir("campaign"));
+        const CommandResult r =
+            run_command(bin + " run " + smoke + " --workdir " + (*root / "reference").string() +
+                        " --threads-per-run 1");
+        ASSERT_EQ(r.exit_code, 0) << r.out;
+        baseline = new json(drops(*root / "reference"));
+    }
+    static void TearDownTestSuite() {
+        fs::remove_all(*root);
+        delete root;
+        delete baseline;
+    }
+    static fs::path* root;
+    static json* baseline;
+};
+fs::path* Campaign::root = nullptr;
+json* Campaign::baseline = nullptr;
+
+TEST_F(Campaign, RecordsEveryVibrationTimeAndAmplitudeWithAnExactZeroControl) {
+    const json& rows = *baseline;
+    ASSERT_EQ(rows.size(), 6u);  // 2 vibration times x (control + 2 amplitudes)
+    for (const json& r : rows) {
+        EXPECT_GE(r["friction_drop"].get<double>(), 0.0);
+        if (r["amplitude"].get<double>() == 0.0) {
+            EXPECT_EQ(r["friction_drop"].get<double>(), 0.0);  // exactly: a bit-exact fork
+            EXPECT_EQ(r["energy_release"].get<double>(), 0.0);
+        }
+        EXPECT_TRUE(r["shear_stress"].is_number());
+    }
+    // Larger vibration, larger drop, at both vibration times.
+    for (int i = 0; i < 2; ++i) {
+        double small = -1, large = -1;
+        for (const json& r : rows) {
+            if (r["vibration_index"] != i) continue;
+            if (r["amplitude"] == 1e-5) small = r["friction_drop"];
+            if (r["amplitude"] == 1e-4) large = r["friction_drop"];
+        }
+        EXPECT_GT(large, small) << "vibration " << i;
+        EXPECT_GT(small, 0.0);
+    }
+}
+
+TEST_F(Campaign, QueryFormatsParseAndTablesExist) {
+    const std::string dir = (*root / "reference").string();
+    const CommandResult csv = run_command(bin + " query " + dir + " friction-drops --format csv");
+    ASSERT_EQ(csv.exit_code, 0);
+    std::istringstream lines(csv.out);
+    std::string header, line;
+    std::getline(lines, header);
+    EXPECT_EQ(header.rfind("pressure_mpa,vibration_index,t_prime,shear_stress", 0), 0u) << header;
+    int n = 0;
+    while (std::getline(lines, line)) {
+        ++n;
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','),
+                  std::count(header.begin(), header.end(), ','));
+    }
+    EXPECT_EQ(n, 6);
+    EXPECT_EQ(
+        json::parse(run_command(bin + " query " + dir + " energies --format json").out).size(), 6u);
+    EXPECT_NE(run_command(bin + " query " + dir + " runs").out.find("(8 rows)"), std::string::npos);
+    const CommandResult sql = run_command(
+        bin + " query " + dir + " --sql 'SELECT count(*) AS n FROM measures' --format json");
+    EXPECT_EQ(json::parse(sql.out)[0]["n"], 6);
+    const CommandResult ro = run_command(bin + " query " + dir + " --sql 'DELETE FROM measures'");
+    EXPECT_NE(ro.exit_code, 0) << "the query connection is read-only";
+    EXPECT_EQ(drops(*root / "reference").size(), 6u);
+    const CommandResult st = run_command(bin + " status " + dir);
+    EXPECT_NE(st.out.find("perturbed: done=6"), std::string::npos) << st.out;
+    EXPECT_EQ(run_command(bin + " query " + (*root / "nowhere").string()).exit_code, 2);
+}
+
+TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
+    const fs::path dir = *root / "killed";
+    std::mt19937 rng(std::random_device{}());
+    for (int round = 0; round < 2; ++round) {
+        const int ms = std::uniform_int_distribution<int>(1500, 6000)(rng);
+        const CommandResult r =
+            run_command("timeout -s KILL " + std::to_string(ms / 1000.0) + " " + bin + " run " +
+                        smoke + " --workdir " + dir.string() + " --threads-per-run 1");
+        EXPECT_NE(r.exit_code, 2) << r.out;
+    }
+    const CommandResult r = run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(drops(dir), *baseline);
+}
+
+TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
+    if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
+    const fs::path dir = *root / "mpi";
+    const CommandResult r =
+        run_command("mpirun --allow-run-as-root --oversubscribe -np 2 " + bin + " run " + smoke +
+                    " --workdir " + dir.string() + " --threads-per-run 1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("1 MPI worker rank"), std::string::npos) << r.out;
+    EXPECT_EQ(drops(dir), *baseline);
+}
+
+TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
+    const fs::path dir = *root / "reference";
+    const int fd = ::open((dir / ".lock").c_str(), O_RDWR);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const CommandResult r = run_command(bin + " run " + smoke + " --workdir " + dir.string());
+    ::close(fd);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.out.find("is being run by another process"), std::string::npos) << r.out;
+}
+
+struct BadCase {
+    const char* name;
+    const char* patch;     // JSON merged into the smoke campaign
+    const char* expected;  // part of the error message
+};
+
+class BadCampaign : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadCampaign, IsRejectedWithFileKeyAndExpectation) {
+    const BadCase c = GetParam();
+    const fs::path dir = scratch_dir(std::string("bad_") + c.name);
+    json doc = json::parse(std::ifstream(smoke));
+    doc["scene"] = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
+    doc.merge_patch(json::parse(c.patch));
+    const fs::path file = dir / "campaign.json";
+    write_text(file, doc.dump(1));
+    const CommandResult r =
+        run_command(bin + " run " + file.string() + " --workdir " + (dir / "w").string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find(file.string() + ": "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "w" / "campaign.db"));
+    fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, BadCampaign,
+    ::testing::Values(BadCase{"unknown_key", R"({"amplitude": [1]})", "/amplitude: unknown key"},
+                      BadCase{"negative_pressure", R"({"pressures_MPa": [-4]})",
+                              "/pressures_MPa/0 = -4: must be > 0 (MPa)"},
+                      BadCase{"amplitude", R"({"amplitudes": [1e-5, "big"]})",
+                              "/amplitudes/1 = \"big\": must be in [0, 1] (L0)"},
+                      BadCase{"missing_scene", R"({"scene": null})", "/scene: missing"},
+                      BadCase{"late_time", R"({"vibration_times": {"times": [5.0]}})",
+                              "must lie in [fork_lead, shear duration - 0.1]"},
+                      BadCase{"fork_lead", R"({"vibration": {"fork_lead": 0.01}})",
+                              "/vibration/fork_lead = 0.01: must be >= 10 tau"},
+                      BadCase{"velocity", R"({"shear": {"velocity": 0}})",
+                              "/shear/velocity = 0: must be > 0 (L0/t0)"}),
+    [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
+
+}  // namespace
