@@ -19,3 +19,10 @@ gouge_test_tier(physics)
 gouge_test_tier(restart)
 gouge_test_tier(cli)
 gouge_test_tier(orchestrator gouge_orchestrator)
+
+# The report scripts (Python, Debian's matplotlib/h5py/numpy) against a synthetic campaign.
+find_program(GOUGE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(GOUGE_PYTHON)
+    add_test(NAME reports COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_reports.py)
+    set_tests_properties(reports PROPERTIES LABELS reports TIMEOUT 300)
+endif()
