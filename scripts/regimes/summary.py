@@ -1,0 +1,12 @@
+#!/usr/bin/python3
+"""Print a compact table of a run file's series: summary.py RUN.h5 [t_from] [rows]"""
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], 'r'); s = f['series']
+t0 = float(sys.argv[2]) if len(sys.argv) > 2 else -1e9
+rows = int(sys.argv[3]) if len(sys.argv) > 3 else 30
+t = s['time'][:]; m = t >= t0
+t = t[m]; K = s['kinetic_energy'][:][m]; sg = s['normal_stress'][:][m]; mu = s['mu'][:][m]
+th = s['thickness'][:][m] if 'thickness' in s else np.zeros_like(t)
+for i in range(0, len(t), max(1, len(t) // rows)):
+    print(f"t={t[i]:.4f} K={K[i]:.3e} sig={sg[i]:8.1f} mu={mu[i]:+.3f} h={th[i]:.3f}")
+print(f"mu mean {mu.mean():.3f} min {mu.min():.3f} max {mu.max():.3f}; K median {np.median(K):.2e} max {K.max():.2e}; n={len(t)}")
