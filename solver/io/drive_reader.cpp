@@ -88,16 +88,8 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         replaced.emplace_back(index, std::move(b));
     }
     std::vector<std::pair<double, double>> windows;
-    if (patch.contains("dense_windows")) {
-        const json& dw = patch.at("dense_windows");
-        bool good = dw.is_array();
-        for (size_t k = 0; good && k < dw.size(); ++k) {
-            good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
-                   dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
-            if (good) windows.emplace_back(dw[k][0], dw[k][1]);
-        }
-        if (!good) r.error("/dense_windows", dw, "must be a list of [begin, end] times (t0)");
-    }
+    if (patch.contains("dense_windows"))
+        windows = read_windows(r, patch.at("dense_windows"), "/dense_windows");
     r.finish();
     for (auto& [index, b] : replaced) {
         rebase(sim.sets[index], sim.p);
@@ -108,6 +100,19 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
     for (const auto& w : windows) sim.dense_windows.push_back(w);
     sim.ff = ff;
     sim.ff.damping = damping;
+}
+
+std::vector<std::pair<double, double>> read_windows(JsonReader& r, const json& dw,
+                                                    const std::string& path) {
+    std::vector<std::pair<double, double>> windows;
+    bool good = dw.is_array();
+    for (size_t k = 0; good && k < dw.size(); ++k) {
+        good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
+               dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
+        if (good) windows.emplace_back(dw[k][0], dw[k][1]);
+    }
+    if (!good) r.error(path, dw, "must be a list of [begin, end] times (t0)");
+    return windows;
 }
 
 json read_json_file(const std::string& path) {

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace gouge {
 
@@ -21,6 +23,10 @@ namespace gouge {
 // "servo"}. Servo stresses are converted to loads with `area`.
 void read_motion(JsonReader& r, const nlohmann::json& set, const std::string& path, int axis,
                  AxisMotion& m, double area, double now);
+
+// A list of [begin, end] time windows (sampled at every step).
+std::vector<std::pair<double, double>> read_windows(JsonReader& r, const nlohmann::json& windows,
+                                                    const std::string& path);
 
 void apply_drive_patch(Simulation& sim, const nlohmann::json& patch, const std::string& origin);
 

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <ctime>
 #include <fcntl.h>
-#include <unistd.h>
 #include <mutex>
+#include <unistd.h>
 #include <unordered_map>
 
 #ifndef GOUGE_VERSION
@@ -233,11 +233,11 @@ void check_header(const h5::File& f, const std::string& path) {
         throw CorruptFileError(path + ": not a gouge run file or checkpoint (no format tag)");
     const std::int64_t version = h5::attr_int64(f, "/", "format_version");
     if (version != run_file_format_version)
-        throw CorruptFileError(path + ": file format version " + std::to_string(version) +
-                               " is not supported (this gouge reads version " +
-                               std::to_string(run_file_format_version) +
-                               (version > run_file_format_version ? "; written by a newer gouge)"
-                                                                  : ")"));
+        throw CorruptFileError(
+            path + ": file format version " + std::to_string(version) +
+            " is not supported (this gouge reads version " +
+            std::to_string(run_file_format_version) +
+            (version > run_file_format_version ? "; written by a newer gouge)" : ")"));
     if (!h5::has_attr(f, "/", "complete"))
         throw CorruptFileError(path + ": the file was not completely written");
 }

@@ -232,17 +232,8 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         } else {
             out.steps = r.integer(run, "/run", "steps", 0, 0);
         }
-        if (run.contains("dense_windows")) {
-            const json& dw = run.at("dense_windows");
-            bool good = dw.is_array();
-            for (size_t k = 0; good && k < dw.size(); ++k) {
-                good = dw[k].is_array() && dw[k].size() == 2 && dw[k][0].is_number() &&
-                       dw[k][1].is_number() && dw[k][0].get<double>() <= dw[k][1].get<double>();
-                if (good) sim.dense_windows.emplace_back(dw[k][0], dw[k][1]);
-            }
-            if (!good)
-                r.error("/run/dense_windows", dw, "must be a list of [begin, end] times (t0)");
-        }
+        if (run.contains("dense_windows"))
+            sim.dense_windows = read_windows(r, run.at("dense_windows"), "/run/dense_windows");
     }
 
     // Observables need the stress area before the servos read their stress.

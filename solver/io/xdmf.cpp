@@ -35,7 +35,8 @@ void write_xdmf_sidecar(const std::string& h5_path, long n, double time) {
             << "      <Time Value=\"" << time << "\"/>\n"
             << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
             << "      <Geometry GeometryType=\"XYZ\">\n"
-            << "        <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
+            << "        <DataItem Dimensions=\"" << n
+            << " 3\" NumberType=\"Float\" Precision=\"8\" "
             << "Format=\"HDF\">" << file << ":/state/position</DataItem>\n"
             << "      </Geometry>\n";
         item("radius", "Scalar", 1, "/state/radius");
