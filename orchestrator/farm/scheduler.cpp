@@ -123,8 +123,9 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
     auto schedule = [&]() {
         for (PressureState& ps : pressures) {
             if (static_cast<int>(in_flight.size()) >= farm.slots()) return;
-            const db::RunRow& con = rows.at(ps.consolidate);
-            const db::RunRow& ref = rows.at(ps.reference);
+            // Copies: vibration_times() refreshes `rows`.
+            const db::RunRow con = rows.at(ps.consolidate);
+            const db::RunRow ref = rows.at(ps.reference);
             if (con.state == "pending" && !in_flight.count(con.id)) {
                 submit({{"kind", "consolidate"},
                         {"run", con.id},
