@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Paper-scene 40 MPa reference run of docs/regimes.md (one thread). ~4.5 min consolidation plus
+# Paper-scene 40 MPa reference run of docs/regimes.md (one thread; the documented run went to 18 in
+# three bit-exact continuations, which this single command reproduces).
 # ~60-120 s per t0 of shear on one shared core.
 # Usage: scripts/regimes/run_paper.sh [OUTDIR] [UNTIL]
 set -euo pipefail

@@ -11,6 +11,6 @@ $DEM run --restart $O/red_c40.h5 --drive $S/shear_40MPa.json --out $O/red_s40.h5
 # 40 MPa, optional: fast pre-shear to the critical state, then back to V = 0.004.
 $DEM run --restart $O/red_s40.h5 --drive $S/preshear_40MPa.json --out $O/red_pre40.h5 --until 16 --threads 1
 $DEM run --restart $O/red_pre40.h5 --drive $S/shear_40MPa.json --out $O/red_post40.h5 --until 24 --threads 1
-# 4 MPa: frictionless consolidation (slow servo approach: settles at t = 25.2), then shear.
+# 4 MPa: frictionless consolidation (servo gain 1e-5: settles at t = 9.98), then shear.
 $DEM run $S/reduced_4MPa.json --out $O/red_c4.h5 --threads 1
-$DEM run --restart $O/red_c4.h5 --drive $S/shear_4MPa.json --out $O/red_s4.h5 --until 34 --threads 1
+$DEM run --restart $O/red_c4.h5 --drive $S/shear_4MPa.json --out $O/red_s4.h5 --until 19 --threads 1
