@@ -53,17 +53,23 @@ int main(int argc, char** argv) {
     double duration = 1.0;
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
-        if (arg == "--csv") csv = true;
-        else if (arg == "--time" && a + 1 < argc) duration = std::stod(argv[++a]);
+        if (arg == "--csv")
+            csv = true;
+        else if (arg == "--time" && a + 1 < argc)
+            duration = std::stod(argv[++a]);
         else {
             std::fprintf(stderr, "usage: bench_energy_drift [--csv] [--time T]\n");
             return arg == "--help" ? 0 : 2;
         }
     }
-    const double t_crit = std::sqrt(packing(1e-4, Integrator::velocity_verlet).p.mass.minCoeff() / 1e5);
-    if (csv) std::printf("integrator,dt,dt_over_sqrt_m_k,max_rel_energy_error,particle_steps_per_s,stable\n");
-    else std::printf("%-17s %-10s %-10s %-14s %-14s %s\n", "integrator", "dt", "dt/sqrt(m/k)",
-                     "max |dE|/E0", "p-steps/s", "stable");
+    const double t_crit =
+        std::sqrt(packing(1e-4, Integrator::velocity_verlet).p.mass.minCoeff() / 1e5);
+    if (csv)
+        std::printf(
+            "integrator,dt,dt_over_sqrt_m_k,max_rel_energy_error,particle_steps_per_s,stable\n");
+    else
+        std::printf("%-17s %-10s %-10s %-14s %-14s %s\n", "integrator", "dt", "dt/sqrt(m/k)",
+                    "max |dE|/E0", "p-steps/s", "stable");
     for (Integrator integ : {Integrator::symplectic_euler, Integrator::velocity_verlet}) {
         // dt / sqrt(m/k): 0.27 is the paper's ratio (1.5e-5 / 5.5e-5).
         for (double f : {0.02, 0.05, 0.1, 0.2, 0.27, 0.35, 0.42, 0.5, 0.6, 0.75}) {

@@ -4,7 +4,8 @@
 // usage: bench_throughput [--sizes 2000,8000,32000] [--steps 2000] [--repeats 5]
 //                         [--cache DIR] [--scene campaigns/scenes/paper.json]
 // Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
-// 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it.
+// 40 MPa for 0.5 t0 once and cached in DIR (default build/bench-cache); the timed part shears it
+// with campaigns/scenes/shear_40MPa.json.
 
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"
@@ -47,16 +48,18 @@ std::string consolidated(const std::string& scene_path, const fs::path& cache, l
     const double lx = std::max(22.0, 2.0 * std::round(35.0 * target / 6000.0));
     scene["particles"]["generate"]["lx"] = lx;
     scene["box"]["lx"] = lx;
-    const fs::path file = cache / ("consolidated_lx" + std::to_string(static_cast<int>(lx)) + ".h5");
+    const fs::path file =
+        cache / ("consolidated_lx" + std::to_string(static_cast<int>(lx)) + ".h5");
     if (fs::exists(file)) return file.string();
     fs::create_directories(cache);
     LoadedScene loaded = load_scene(scene, scene_path, fs::path(scene_path).parent_path().string());
     loaded.sim.prepare();
     std::cerr << "[bench] consolidating " << loaded.sim.p.size() << " particles (Lx = " << lx
               << ") into " << file << "\n";
+    // Half a time unit of consolidation at 40 MPa: a dense, jammed packing (not necessarily
+    // settled to the campaign's criterion; the throughput does not depend on it).
     RunRequest req;
-    req.steps = loaded.steps;
-    req.settle = loaded.settle;
+    req.steps = std::min<std::int64_t>(loaded.steps, 33000);
     req.out = file.string();
     req.label = "consolidate";
     execute_run(loaded.sim, loaded.scene, current_provenance(loaded.scene), req);
@@ -77,23 +80,27 @@ int main(int argc, char** argv) {
             if (a + 1 >= argc) throw std::runtime_error(arg + " needs a value");
             return argv[++a];
         };
-        if (arg == "--sizes") sizes = parse_list(next());
-        else if (arg == "--steps") steps = std::stol(next());
-        else if (arg == "--repeats") repeats = std::stoi(next());
-        else if (arg == "--cache") cache = next();
-        else if (arg == "--scene") scene = next();
+        if (arg == "--sizes")
+            sizes = parse_list(next());
+        else if (arg == "--steps")
+            steps = std::stol(next());
+        else if (arg == "--repeats")
+            repeats = std::stoi(next());
+        else if (arg == "--cache")
+            cache = next();
+        else if (arg == "--scene")
+            scene = next();
         else {
             std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--repeats R] "
                          "[--cache DIR] [--scene FILE]\n";
             return arg == "--help" || arg == "-h" ? 0 : 2;
         }
     }
-    const nlohmann::json shear = nlohmann::json::parse(R"({"damping": 100.0, "boundary_sets": [
-        {"name": "substrate_outer"},
-        {"name": "driver_outer", "x": {"velocity": 0.004, "ramp_time": 0.01},
-         "y": {"servo": {"stress": 6000, "push": "-", "gain": 1e-6, "max_speed": 0.1}}}]})");
-    std::printf("%-10s %-8s %-8s %14s %14s %10s\n", "particles", "pairs", "contacts",
-                "1 thread", "2 threads", "2T / 1T");
+    // The paper's shear stage: friction restored, no damping, V = 0.004 at 40 MPa.
+    const nlohmann::json shear =
+        read_json_file((fs::path(scene).parent_path() / "shear_40MPa.json").string());
+    std::printf("%-10s %-8s %-8s %14s %14s %10s\n", "particles", "pairs", "contacts", "1 thread",
+                "2 threads", "2T / 1T");
     for (long target : sizes) {
         const std::string file = consolidated(scene, cache, target);
         std::vector<double> rate[2];
