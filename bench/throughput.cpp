@@ -4,7 +4,7 @@
 // usage: bench_throughput [--sizes 2000,8000,32000] [--steps 2000] [--repeats 5]
 //                         [--cache DIR] [--scene campaigns/scenes/paper.json]
 // Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
-// 40 MPa for 0.5 t0 once and cached in DIR (default build/bench-cache); the timed part shears it
+// 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it
 // with campaigns/scenes/shear_40MPa.json.
 
 #include "engine/runner.hpp"
@@ -56,10 +56,10 @@ std::string consolidated(const std::string& scene_path, const fs::path& cache, l
     loaded.sim.prepare();
     std::cerr << "[bench] consolidating " << loaded.sim.p.size() << " particles (Lx = " << lx
               << ") into " << file << "\n";
-    // Half a time unit of consolidation at 40 MPa: a dense, jammed packing (not necessarily
-    // settled to the campaign's criterion; the throughput does not depend on it).
+    // Consolidated at 40 MPa until settled (the scene's rule): a dense, jammed packing.
     RunRequest req;
-    req.steps = std::min<std::int64_t>(loaded.steps, 33000);
+    req.steps = loaded.steps;
+    req.settle = loaded.settle;
     req.out = file.string();
     req.label = "consolidate";
     execute_run(loaded.sim, loaded.scene, current_provenance(loaded.scene), req);
