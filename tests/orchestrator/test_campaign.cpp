@@ -34,8 +34,17 @@ json drops(const fs::path& dir) {
 
 class Campaign : public ::testing::Test {
 protected:
+    // ctest runs every test in its own process: the uninterrupted baseline lives in the build
+    // folder, so later tests find it done and `campaign run` there is an instant resume.
     static void SetUpTestSuite() {
-        root = new fs::path(scratch_dir("campaign"));
+        // Keyed by the smoke campaign's and scene's text: an edited study gets a fresh folder.
+        std::stringstream text;
+        text << std::ifstream(smoke).rdbuf()
+             << std::ifstream(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json")
+                    .rdbuf();
+        root = new fs::path(fs::path(GOUGE_BINARY_DIR) / "test-campaigns" /
+                            std::to_string(std::hash<std::string>{}(text.str())));
+        fs::create_directories(*root);
         const CommandResult r =
             run_command(bin + " run " + smoke + " --workdir " + (*root / "reference").string() +
                         " --threads-per-run 1");
@@ -43,7 +52,6 @@ protected:
         baseline = new json(drops(*root / "reference"));
     }
     static void TearDownTestSuite() {
-        fs::remove_all(*root);
         delete root;
         delete baseline;
     }
@@ -108,6 +116,7 @@ TEST_F(Campaign, QueryFormatsParseAndTablesExist) {
 
 TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
     const fs::path dir = *root / "killed";
+    fs::remove_all(dir);
     std::mt19937 rng(std::random_device{}());
     for (int round = 0; round < 2; ++round) {
         const int ms = std::uniform_int_distribution<int>(1500, 6000)(rng);
@@ -124,6 +133,7 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
 TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
     if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
     const fs::path dir = *root / "mpi";
+    fs::remove_all(dir);
     const CommandResult r =
         run_command("mpirun --allow-run-as-root --oversubscribe -np 2 " + bin + " run " + smoke +
                     " --workdir " + dir.string() + " --threads-per-run 1");
