@@ -20,19 +20,8 @@ namespace {
 // is soft (1e5) so that the initial overlaps of up to 0.1 drive a lively, persistent contact
 // network: a hard test of the force loop and the history, not of the paper's numbers.
 Simulation dense_packing(int nx, int ny, std::uint64_t seed = 7, double k = 1e5) {
-    LatticeGasSpec spec;
-    spec.nx = nx;
-    spec.ny = ny;
-    spec.nz = 4;
-    spec.spacing = 1.0;
-    spec.origin_z = 0.55;
-    spec.speed = 0.5;
-    spec.spin = 1.0;
-    spec.seed = seed;
-    Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
-    for (auto& m : s.ff.material) m.kn *= k / paper::k_contact, m.ks *= k / paper::k_contact;
-    z_walls(s.ff, 0.55 + 3 + 0.55, k);
-    y_walls(s.ff, 0.0, ny * spec.spacing, k);
+    Simulation s = soft_lattice(nx, ny, seed, 0.5, 1.0, 0.55, k);
+    y_walls(s.ff, 0.0, ny, k);
     return s;
 }
 

@@ -82,18 +82,28 @@ inline bool bitwise_equal(const Mat3X& a, const Mat3X& b) {
     return std::memcmp(a.data(), b.data(), sizeof(double) * 3 * a.cols()) == 0;
 }
 
-inline Simulation sheared_packing(int nx, int ny, std::uint64_t seed) {
+// Four layers of spheres with radii U[0.35, 0.55] on a unit lattice (about a third of the
+// neighbour pairs overlap) between Z walls, periodic in X, with the paper's frictions and a soft
+// stiffness k, so that the initial overlaps drive a lively, persistent contact network.
+inline Simulation soft_lattice(int nx, int ny, std::uint64_t seed, double speed, double spin,
+                               double origin_z, double k = 1e5) {
     LatticeGasSpec spec;
     spec.nx = nx;
     spec.ny = ny;
     spec.nz = 4;
     spec.spacing = 1.0;
-    spec.speed = 0.3;
-    spec.spin = 0.5;
+    spec.origin_z = origin_z;
+    spec.speed = speed;
+    spec.spin = spin;
     spec.seed = seed;
     Simulation s = make_sim(lattice_gas(spec), 1e-4, true, nx * spec.spacing);
-    for (auto& m : s.ff.material) m.kn *= 1e5 / paper::k_contact, m.ks *= 1e5 / paper::k_contact;
-    z_walls(s.ff, 0.56 + 3 + 0.56, 1e5);
+    for (auto& m : s.ff.material) m.kn *= k / paper::k_contact, m.ks *= k / paper::k_contact;
+    z_walls(s.ff, origin_z + 3 + origin_z, k);
+    return s;
+}
+
+inline Simulation sheared_packing(int nx, int ny, std::uint64_t seed) {
+    Simulation s = soft_lattice(nx, ny, seed, 0.3, 0.5, 0.56);
     BoundarySet top, bottom;
     top.name = "top";
     bottom.name = "bottom";
