@@ -96,7 +96,7 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
     }
     std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f->describe()
               << ")\n";
-    const farm::Outcome o = farm::run_campaign(spec, layout, store, id, *f, std::cerr);
+    const farm::Outcome o = farm::run_campaign(spec, layout, store, *f, std::cerr);
     f->shutdown();
     std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.blocked
               << " not run\n";

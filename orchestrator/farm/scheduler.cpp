@@ -37,8 +37,7 @@ double provenance_time(const db::RunRow& r, db::Store& store) {
 }  // namespace
 
 Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db::Store& store,
-                     int campaign_id, Farm& farm, std::ostream& log) {
-    (void)campaign_id;
+                     Farm& farm, std::ostream& log) {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_line = start - std::chrono::seconds(60);

@@ -18,6 +18,6 @@ struct Outcome {
 };
 
 Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db::Store& store,
-                     int campaign_id, Farm& farm, std::ostream& log);
+                     Farm& farm, std::ostream& log);
 
 }  // namespace gouge::farm

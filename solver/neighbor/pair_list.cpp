@@ -190,16 +190,4 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
     for (Index k = 0; k < pairs; ++k) out.reverse_pair[fill[out.partner[k]]++] = k;
 }
 
-bool needs_rebuild(const PairList& list, const Mat3X& x) {
-    if (list.x_at_build.cols() != x.cols()) return true;
-    const double limit = 0.25 * list.skin * list.skin;
-    const Index n = static_cast<Index>(x.cols());
-    bool rebuild = false;
-#pragma omp parallel for schedule(static) reduction(|| : rebuild)
-    for (Index i = 0; i < n; ++i) {
-        if ((x.col(i) - list.x_at_build.col(i)).squaredNorm() > limit) rebuild = true;
-    }
-    return rebuild;
-}
-
 }  // namespace gouge

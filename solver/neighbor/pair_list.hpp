@@ -55,7 +55,4 @@ inline std::uint8_t material_row(Kind a, Kind b) {
     return static_cast<std::uint8_t>(static_cast<int>(a) * kind_count + static_cast<int>(b));
 }
 
-// True when some particle has moved more than skin/2 since the build.
-bool needs_rebuild(const PairList& list, const Mat3X& x);
-
 }  // namespace gouge
