@@ -2,7 +2,7 @@
 // 2 threads, median of several repeats, measured side by side in one invocation.
 //
 // usage: bench_throughput [--sizes 2000,8000,32000] [--steps 2000] [--repeats 5]
-//                         [--cache DIR] [--scene campaigns/scenes/paper.json]
+//                         [--threads 1,2] [--cache DIR] [--scene campaigns/scenes/paper.json]
 // Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
 // 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it
 // with campaigns/scenes/shear_40MPa.json.
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     std::vector<long> sizes = {2000, 8000, 32000};
     long steps = 2000;
     int repeats = 5;
+    std::vector<long> threads = {1, 2};
     fs::path cache = "build/bench-cache";
     std::string scene = "campaigns/scenes/paper.json";
     for (int a = 1; a < argc; ++a) {
@@ -86,28 +87,36 @@ int main(int argc, char** argv) {
             steps = std::stol(next());
         else if (arg == "--repeats")
             repeats = std::stoi(next());
+        else if (arg == "--threads")
+            threads = parse_list(next());
         else if (arg == "--cache")
             cache = next();
         else if (arg == "--scene")
             scene = next();
         else {
             std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--repeats R] "
-                         "[--cache DIR] [--scene FILE]\n";
+                         "[--threads 1,2] [--cache DIR] [--scene FILE]\n";
             return arg == "--help" || arg == "-h" ? 0 : 2;
         }
     }
     // The paper's shear stage: friction restored, no damping, V = 0.004 at 40 MPa.
     const nlohmann::json shear =
         read_json_file((fs::path(scene).parent_path() / "shear_40MPa.json").string());
-    std::printf("%-10s %-8s %-8s %14s %14s %10s\n", "particles", "pairs", "contacts", "1 thread",
-                "2 threads", "2T / 1T");
+    if (threads.empty() || *std::min_element(threads.begin(), threads.end()) < 1) {
+        std::cerr << "bench_throughput: --threads needs positive thread counts, e.g. 1,2\n";
+        return 2;
+    }
+    std::printf("%-10s %-8s %-8s", "particles", "pairs", "contacts");
+    for (long t : threads) std::printf(" %13ldT", t);
+    if (threads.size() > 1) std::printf(" %5ldT / %ldT", threads.back(), threads.front());
+    std::printf("\n");
     for (long target : sizes) {
         const std::string file = consolidated(scene, cache, target);
-        std::vector<double> rate[2];
+        std::vector<std::vector<double>> rate(threads.size());
         long n = 0, pairs = 0, contacts = 0;
         for (int r = 0; r < repeats; ++r) {
-            for (int t = 0; t < 2; ++t) {  // interleaved, so drifts of the machine hit both
-                omp_set_num_threads(t + 1);
+            for (size_t t = 0; t < threads.size(); ++t) {  // interleaved: drifts hit all alike
+                omp_set_num_threads(static_cast<int>(threads[t]));
                 RestoredRun run = read_run_file(file);
                 apply_drive_patch(run.sim, shear, "bench shear patch");
                 run.sim.sample_every = 100;
@@ -121,9 +130,10 @@ int main(int argc, char** argv) {
                 rate[t].push_back(static_cast<double>(steps) * n / s);
             }
         }
-        const double one = median(rate[0]), two = median(rate[1]);
-        std::printf("%-10ld %-8ld %-8ld %14.4g %14.4g %10.2f\n", n, pairs, contacts, one, two,
-                    two / one);
+        std::printf("%-10ld %-8ld %-8ld", n, pairs, contacts);
+        for (const auto& r : rate) std::printf(" %14.4g", median(r));
+        if (threads.size() > 1) std::printf(" %12.2f", median(rate.back()) / median(rate.front()));
+        std::printf("\n");
     }
     std::printf("particle-steps per second, median of %d repeats of %ld steps each\n", repeats,
                 steps);

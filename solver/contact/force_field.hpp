@@ -2,10 +2,11 @@
 // Everything that produces forces: pair contacts (one material per pair of kinds), bonds, walls
 // and optional viscous damping; and the loops that evaluate them.
 //
-// Determinism: each pair's and each bond's force is computed on its own (in parallel), then every
-// particle sums its own contributions in a fixed order (owned pairs, pairs where it is the partner,
-// bonds, walls, damping). No atomics, no thread-order reductions: the result is bit-for-bit the
-// same at any thread count.
+// Determinism: each pair's and each bond's force is computed on its own (in parallel): the owner i
+// of a pair sums its side at once, in pair order, and the partner's side is stored. Then every
+// particle adds, in a fixed order, the pairs where it is the partner, its bonds, the walls and the
+// damping. No atomics, no thread-order reductions: the result is bit-for-bit the same at any
+// thread count.
 
 #include "contact/bonds.hpp"
 #include "contact/elastic_wall.hpp"
@@ -42,9 +43,8 @@ struct ForceField {
 
 // Per-pair results of the last evaluation (kept for observables and the gather).
 struct ForceWorkspace {
-    Mat3X pair_force;     // force on the owner i
-    Mat3X pair_torque_i;  // torque on the owner
-    Mat3X pair_torque_j;  // torque on the partner
+    Mat3X partner_force;   // force on the partner j of each pair
+    Mat3X partner_torque;  // torque on the partner j
     std::vector<PairState> pair_state;
     Mat3X bond_force;  // force on bond end i
 };
@@ -53,5 +53,16 @@ struct ForceWorkspace {
 // Updates the contact history in `pairs` (shear springs advance by v_t * dt).
 void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                     double dt, ForceWorkspace& ws);
+
+// The phases of compute_forces, for a step loop that fuses them with other per-particle work in
+// one parallel region:
+//   size_workspace (outside the region); then every thread calls pair_and_bond_phase; a barrier;
+//   then gather_particle(i) for every i, in any partition.
+// pair_and_bond_phase leaves each owner's own sum in p.f / p.torque and ends without a barrier.
+void size_workspace(const PairList& pairs, const Bonds& bonds, ForceWorkspace& ws);
+void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
+                         double dt, ForceWorkspace& ws);
+void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& bonds,
+                     const PairList& pairs, const ForceWorkspace& ws);
 
 }  // namespace gouge

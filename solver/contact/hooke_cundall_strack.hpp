@@ -55,12 +55,13 @@ inline ContactForce evaluate(const HookeCundallStrack& law, const Vec3& n, doubl
         if (t2 > 0.0) s *= std::sqrt(s2 / t2);
     }
     s += v_t * dt;
-    const double trial = ks * s.norm();
+    // Compared squared: sticking contacts (most of them) need no square root.
+    const double trial2 = ks * ks * s.squaredNorm();
     const double cap = (h.sliding ? law.mu_dynamic : law.mu_static) * fn;
-    if (trial > cap) {
+    if (trial2 > cap * cap) {
+        const double trial = std::sqrt(trial2);
         const double ft = law.mu_dynamic * fn;
-        const double scale = trial > 0.0 ? ft / trial : 0.0;
-        s *= scale;
+        s *= ft / trial;  // trial > cap >= 0
         h.sliding = true;
     } else {
         h.sliding = false;

@@ -64,26 +64,81 @@ void Simulation::sample_final_state() {
     sample();
 }
 
-void Simulation::check_and_maybe_rebuild() {
-    // One pass: finiteness, speed limit (blow-up) and displacement since the build.
-    const Index n = p.size();
-    const double rmin = n > 0 ? p.radius.minCoeff() : 1.0;
-    const double speed_limit = 0.05 * rmin / dt;  // 5% of the smallest radius per step
-    const double limit2 = 0.25 * pairs.skin * pairs.skin;
-    Index bad = -1;
-    bool rebuild = false;
-#pragma omp parallel for schedule(static) reduction(max : bad) reduction(|| : rebuild)
-    for (Index i = 0; i < n; ++i) {
+namespace {
+
+// The per-particle test after a drift: finite, below the speed limit (else a blow-up), and
+// whether it moved more than half the skin since the pair list was built (then rebuild).
+struct StepCheck {
+    double speed_limit = 0.0;
+    double speed_limit2 = 0.0;
+    double rebuild_d2 = 0.0;
+
+    StepCheck(const Particles& p, const PairList& pairs, double dt) {
+        const double rmin = p.size() > 0 ? p.radius.minCoeff() : 1.0;
+        speed_limit = 0.05 * rmin / dt;  // 5% of the smallest radius per step
+        speed_limit2 = speed_limit * speed_limit;
+        rebuild_d2 = 0.25 * pairs.skin * pairs.skin;
+    }
+    // Sets `bad` (max index of a failing particle) and `rebuild`.
+    void operator()(const Particles& p, const PairList& pairs, Index i, Index& bad,
+                    bool& rebuild) const {
         const double v2 = p.v.col(i).squaredNorm();
         const double w2 = p.w.col(i).squaredNorm() * p.radius[i] * p.radius[i];
         const double d2 = (p.x.col(i) - pairs.x_at_build.col(i)).squaredNorm();
         const bool finite = std::isfinite(v2) && std::isfinite(w2) && std::isfinite(d2);
-        if (!finite || v2 > speed_limit * speed_limit || w2 > speed_limit * speed_limit)
-            bad = std::max(bad, i);
-        if (d2 > limit2) rebuild = true;
+        if (!finite || v2 > speed_limit2 || w2 > speed_limit2) bad = std::max(bad, i);
+        if (d2 > rebuild_d2) rebuild = true;
     }
-    if (bad >= 0) {
-        // Report the first offending particle (serial, only on failure).
+};
+
+}  // namespace
+
+void Simulation::check_and_maybe_rebuild() {
+    // One pass: finiteness, speed limit (blow-up) and displacement since the build.
+    const Index n = p.size();
+    const StepCheck check(p, pairs, dt);
+    Index bad = -1;
+    bool rebuild = false;
+#pragma omp parallel for schedule(static) reduction(max : bad) reduction(|| : rebuild)
+    for (Index i = 0; i < n; ++i) check(p, pairs, i, bad, rebuild);
+    if (bad >= 0) report_blow_up(check.speed_limit);
+    if (rebuild) rebuild_pairs();
+}
+
+void Simulation::fused_euler_step() {
+    // Symplectic Euler on a step without a sample: forces, kick, drift and the per-particle
+    // check in one parallel region. The arithmetic is that of compute_forces, update_servos,
+    // integrate_after_force and check_and_maybe_rebuild run one after the other, so the result
+    // is bit for bit the same as the unfused step. Prescribed particles are checked after they
+    // are placed, as in the unfused step.
+    const Index n = p.size();
+    const StepCheck check(p, pairs, dt);
+    size_workspace(pairs, bonds, ws);
+    Index bad = -1;
+    bool rebuild = false;
+#pragma omp parallel
+    {
+        pair_and_bond_phase(p, ff, bonds, pairs, dt, ws);
+#pragma omp barrier
+#pragma omp for schedule(static) reduction(max : bad) reduction(|| : rebuild)
+        for (Index i = 0; i < n; ++i) {
+            gather_particle(i, p, ff, bonds, pairs, ws);
+            kick_drift_particle(p, i, dt, dt);
+            if (p.inv_mass[i] > 0.0) check(p, pairs, i, bad, rebuild);
+        }
+    }
+    for (BoundarySet& b : sets) update_servos(b, p, dt);
+    ++step;
+    for (const BoundarySet& b : sets) place(b, p, time());
+    for (Index i : prescribed) check(p, pairs, i, bad, rebuild);
+    if (bad >= 0) report_blow_up(check.speed_limit);
+    if (rebuild) rebuild_pairs();
+}
+
+void Simulation::report_blow_up(double speed_limit) const {
+    {
+        // Name the first offending particle (serial, only on failure).
+        const Index n = p.size();
         for (Index i = 0; i < n; ++i) {
             const char* what = nullptr;
             double value = 0.0;
@@ -106,7 +161,11 @@ void Simulation::check_and_maybe_rebuild() {
             throw NumericalError(msg.str());
         }
     }
-    if (rebuild) rebuild_pairs();
+    // The check above tests squared values; at the rounding edge the norms may not exceed.
+    std::ostringstream msg;
+    msg << "blow-up at step " << step << " (t = " << time()
+        << "): a particle reached the speed limit " << speed_limit << " (dt = " << dt << ")";
+    throw NumericalError(msg.str());
 }
 
 void Simulation::rebuild_pairs() {
@@ -120,8 +179,14 @@ void Simulation::advance(std::int64_t steps,
     // Samples are taken where forces and positions belong to the same instant: for symplectic
     // Euler right after the force evaluation of step n (velocities are then v(t_n - dt/2)); for
     // velocity Verlet at the end of the step.
+    prescribed.clear();
+    for (Index i = 0; i < p.size(); ++i)
+        if (p.inv_mass[i] == 0.0) prescribed.push_back(i);
     for (std::int64_t s = 0; s < steps; ++s) {
-        if (integrator == Integrator::velocity_verlet) {
+        if (integrator == Integrator::symplectic_euler && !(step % sample_every == 0) &&
+            !dense(time())) {
+            fused_euler_step();
+        } else if (integrator == Integrator::velocity_verlet) {
             integrate_before_force(integrator, p, dt);
             ++step;
             for (const BoundarySet& b : sets) place(b, p, time());

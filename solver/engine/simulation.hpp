@@ -65,6 +65,9 @@ private:
     void sample_final_state();
     bool dense(double t) const;
     void check_and_maybe_rebuild();
+    void fused_euler_step();
+    [[noreturn]] void report_blow_up(double speed_limit) const;
+    std::vector<Index> prescribed;  // particles with inv_mass = 0, placed by their boundary set
 };
 
 }  // namespace gouge

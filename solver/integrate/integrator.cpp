@@ -27,11 +27,7 @@ void kick(Particles& p, double h) {
 void kick_drift(Particles& p, double h, double dt) {
     const Index n = p.size();
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        p.v.col(i) += (p.inv_mass[i] * h) * p.f.col(i);
-        p.w.col(i) += (p.inv_inertia[i] * h) * p.torque.col(i);
-        p.x.col(i) += dt * p.v.col(i);
-    }
+    for (Index i = 0; i < n; ++i) kick_drift_particle(p, i, h, dt);
 }
 
 }  // namespace

@@ -26,4 +26,12 @@ std::string integrator_name(Integrator i);
 void integrate_before_force(Integrator kind, Particles& p, double dt);
 void integrate_after_force(Integrator kind, Particles& p, double dt);
 
+// One particle of a kick (v += F/m h, w += M/I h) followed by a drift (x += v dt): the whole of
+// symplectic Euler's after-force phase, for step loops that fuse it with the force gather.
+inline void kick_drift_particle(Particles& p, Index i, double h, double dt) {
+    p.v.col(i) += (p.inv_mass[i] * h) * p.f.col(i);
+    p.w.col(i) += (p.inv_inertia[i] * h) * p.torque.col(i);
+    p.x.col(i) += dt * p.v.col(i);
+}
+
 }  // namespace gouge

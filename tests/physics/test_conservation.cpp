@@ -1,5 +1,6 @@
 // Conservation in many-body systems: Newton's third law and momentum in a periodic frictional
-// gas, energy drift of a frictionless elastic gas per integrator, determinism across threads.
+// gas, energy drift of a frictionless elastic gas per integrator, determinism across threads and
+// between the fused and the unfused step loop.
 
 #include "scene/lattice_gas.hpp"
 #include "support/systems.hpp"
@@ -108,6 +109,33 @@ TEST(Determinism, OneThreadAndTwoThreadsGiveTheSameBits) {
             }
         }
     }
+}
+
+// The step loop fuses forces, kick, drift and the rebuild check into one parallel region on
+// steps without a sample, and runs them one after the other on sampled steps. Both must give the
+// same bits, with a driven boundary and a servo in play.
+TEST(Determinism, FusedAndUnfusedStepsGiveTheSameBits) {
+    auto run = [](std::int64_t sample_every) {
+        Simulation s = sheared_packing(16, 8, 11);
+        s.sets[0].axis[1].servo = Servo{50.0, -1.0, 1e-3, 0.5};
+        s.sample_every = sample_every;
+        s.prepare();
+        s.advance(2500);
+        return s;
+    };
+    const Simulation unfused = run(1);      // every step sampled: never fused
+    const Simulation fused = run(1000000);  // only step 0 sampled
+    EXPECT_GT(fused.pairs.builds, 1);
+    EXPECT_GT(std::abs(fused.sets[0].axis[1].servo->offset), 0.0);
+    EXPECT_TRUE(bitwise_equal(unfused.p.x, fused.p.x));
+    EXPECT_TRUE(bitwise_equal(unfused.p.v, fused.p.v));
+    EXPECT_TRUE(bitwise_equal(unfused.p.w, fused.p.w));
+    ASSERT_EQ(unfused.pairs.pair_count(), fused.pairs.pair_count());
+    for (Index k = 0; k < fused.pairs.pair_count(); ++k) {
+        ASSERT_EQ(unfused.pairs.history[k].spring, fused.pairs.history[k].spring) << "pair " << k;
+        ASSERT_EQ(unfused.pairs.history[k].sliding, fused.pairs.history[k].sliding);
+    }
+    EXPECT_EQ(unfused.sets[0].axis[1].servo->offset, fused.sets[0].axis[1].servo->offset);
 }
 
 }  // namespace
