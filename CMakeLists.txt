@@ -8,6 +8,7 @@ endif()
 option(GOUGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GOUGE_WERROR "Treat warnings as errors" ON)
 option(GOUGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(GOUGE_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +47,14 @@ endif()
 
 # Reproducibility: no fused multiply-add contraction differences between builds.
 add_compile_options(-ffp-contract=off)
+# sqrt without errno and no floating-point traps, so that the pair loop's square roots and selects
+# vectorise. Neither changes a computed value (no reassociation, no fast-math).
+add_compile_options(-fno-math-errno -fno-trapping-math)
+# The SIMD pair loop is much wider with AVX2 / AVX-512. Vector and scalar lanes compute the same
+# IEEE operations, so results are the same bits at any width; only speed changes.
+if(GOUGE_NATIVE)
+    add_compile_options(-march=native)
+endif()
 
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE GOUGE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -2,6 +2,7 @@
 add_library(gouge_solver STATIC
     core/particles.cpp
     neighbor/pair_list.cpp
+    neighbor/spatial_order.cpp
     contact/bonds.cpp
     contact/force_field.cpp
     integrate/integrator.cpp
@@ -27,7 +28,9 @@ target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gouge_solver
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
     PRIVATE gouge_warnings)
-target_compile_definitions(gouge_solver PUBLIC EIGEN_DONT_PARALLELIZE
+# Eigen stays scalar: its arithmetic is then the same whatever -march says (the solver's own SIMD
+# loops do the vector work), and GCC 12's AVX-512 headers raise no false warnings inside Eigen.
+target_compile_definitions(gouge_solver PUBLIC EIGEN_DONT_PARALLELIZE EIGEN_DONT_VECTORIZE
     PRIVATE GOUGE_VERSION="${PROJECT_VERSION}" GOUGE_GIT_HASH="${GOUGE_GIT_HASH}")
 
 add_executable(dem app/dem.cpp)

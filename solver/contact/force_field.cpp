@@ -54,52 +54,149 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
     return {first_at(me), first_at(me + 1)};
 }
 
-template <class Law>
-void pair_forces(Particles& p, const std::array<Law, kind_count * kind_count>& material,
+// Pairs are evaluated in batches: gather a batch's inputs into component arrays, evaluate the
+// contact law on all of them in one SIMD loop (branch-free: apart pairs are computed and masked),
+// then scatter the results. Each pair's arithmetic is the same whichever batch or lane it lands
+// in, and owners sum their pairs in pair order, so results do not depend on the batching.
+constexpr int batch = 64;
+
+struct PairBatch {
+    // inputs
+    alignas(64) double dx[batch], dy[batch], dz[batch], ri[batch], rj[batch];
+    alignas(64) double vx[batch], vy[batch], vz[batch];  // v_i - v_j
+    alignas(64) double wix[batch], wiy[batch], wiz[batch], wjx[batch], wjy[batch], wjz[batch];
+    alignas(64) double kn[batch], ks[batch], mu_s[batch], mu_d[batch];
+    // contact history in, then out
+    alignas(64) double sx[batch], sy[batch], sz[batch], sliding[batch];
+    // outputs: touching (1/0), force on i, torques on i and j
+    alignas(64) double touching[batch];
+    alignas(64) double fx[batch], fy[batch], fz[batch];
+    alignas(64) double tix[batch], tiy[batch], tiz[batch], tjx[batch], tjy[batch], tjz[batch];
+};
+
+void gather_batch(const Particles& p,
+                  const std::array<HookeCundallStrack, kind_count * kind_count>& material,
+                  const PairList& pairs, Index k0, int count, PairBatch& b) {
+    const double* x = p.x.data();
+    const double* v = p.v.data();
+    const double* w = p.w.data();
+    for (int q = 0; q < count; ++q) {
+        const Index k = k0 + q;
+        const Index i = pairs.owner[k], j = pairs.partner[k];
+        b.dx[q] = x[3 * j] - x[3 * i] + pairs.shift_x[k];
+        b.dy[q] = x[3 * j + 1] - x[3 * i + 1];
+        b.dz[q] = x[3 * j + 2] - x[3 * i + 2];
+        b.ri[q] = p.radius[i];
+        b.rj[q] = p.radius[j];
+        b.vx[q] = v[3 * i] - v[3 * j];
+        b.vy[q] = v[3 * i + 1] - v[3 * j + 1];
+        b.vz[q] = v[3 * i + 2] - v[3 * j + 2];
+        b.wix[q] = w[3 * i];
+        b.wiy[q] = w[3 * i + 1];
+        b.wiz[q] = w[3 * i + 2];
+        b.wjx[q] = w[3 * j];
+        b.wjy[q] = w[3 * j + 1];
+        b.wjz[q] = w[3 * j + 2];
+        const HookeCundallStrack& law = material[pairs.material[k]];
+        b.kn[q] = law.kn;
+        b.ks[q] = law.ks;
+        b.mu_s[q] = law.mu_static;
+        b.mu_d[q] = law.mu_dynamic;
+        const ShearHistory& h = pairs.history[k];
+        b.sx[q] = h.spring[0];
+        b.sy[q] = h.spring[1];
+        b.sz[q] = h.spring[2];
+        b.sliding[q] = h.sliding ? 1.0 : 0.0;
+    }
+}
+
+template <bool radius_scaling>  // a template parameter: a run-time flag blocks vectorisation
+void evaluate_batch(double dt, int count, PairBatch& b) {
+#pragma omp simd
+    for (int q = 0; q < count; ++q) {
+        const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
+        const double sum = b.ri[q] + b.rj[q];
+        const double dist2 = dx * dx + dy * dy + dz * dz;
+        const bool touching = dist2 < sum * sum;
+        const double dist = std::sqrt(dist2);
+        const double inv_dist = 1.0 / dist;
+        const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
+        // The contact point splits the centre line in the ratio of the radii:
+        // it sits at x_i + a_i = x_j - a_j.
+        const double inv_sum = 1.0 / sum;
+        const double ci = b.ri[q] * inv_sum, cj = b.rj[q] * inv_sum;
+        const double aix = ci * dx, aiy = ci * dy, aiz = ci * dz;
+        const double ajx = cj * dx, ajy = cj * dy, ajz = cj * dz;
+        const double wix = b.wix[q], wiy = b.wiy[q], wiz = b.wiz[q];
+        const double wjx = b.wjx[q], wjy = b.wjy[q], wjz = b.wjz[q];
+        // Relative velocity of the contact points: v_i + w_i x a_i - (v_j + w_j x (-a_j)).
+        const double vrx = b.vx[q] + (wiy * aiz - wiz * aiy) + (wjy * ajz - wjz * ajy);
+        const double vry = b.vy[q] + (wiz * aix - wix * aiz) + (wjz * ajx - wjx * ajz);
+        const double vrz = b.vz[q] + (wix * aiy - wiy * aix) + (wjx * ajy - wjy * ajx);
+        const double vn = nx * vrx + ny * vry + nz * vrz;
+        const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
+        const double scale = radius_scaling ? sum * 0.25 : 1.0;
+        double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], sliding = b.sliding[q];
+        double fn, ftx, fty, ftz;
+        hooke_cundall_strack(b.kn[q], b.ks[q], b.mu_s[q], b.mu_d[q], nx, ny, nz, sum - dist, vtx,
+                             vty, vtz, dt, scale, sx, sy, sz, sliding, fn, ftx, fty, ftz);
+        // An open contact forgets its spring and exerts nothing.
+        const double on = touching ? 1.0 : 0.0;
+        b.touching[q] = on;
+        b.sx[q] = touching ? sx : 0.0;
+        b.sy[q] = touching ? sy : 0.0;
+        b.sz[q] = touching ? sz : 0.0;
+        b.sliding[q] = touching ? sliding : 0.0;
+        b.fx[q] = touching ? -fn * nx + ftx : 0.0;
+        b.fy[q] = touching ? -fn * ny + fty : 0.0;
+        b.fz[q] = touching ? -fn * nz + ftz : 0.0;
+        b.tix[q] = touching ? aiy * ftz - aiz * fty : 0.0;
+        b.tiy[q] = touching ? aiz * ftx - aix * ftz : 0.0;
+        b.tiz[q] = touching ? aix * fty - aiy * ftx : 0.0;
+        b.tjx[q] = touching ? ajy * ftz - ajz * fty : 0.0;
+        b.tjy[q] = touching ? ajz * ftx - ajx * ftz : 0.0;
+        b.tjz[q] = touching ? ajx * fty - ajy * ftx : 0.0;
+    }
+}
+
+void scatter_batch(Particles& p, PairList& pairs, Index k0, int count, const PairBatch& b,
+                   ForceWorkspace& ws) {
+    for (int q = 0; q < count; ++q) {
+        const Index k = k0 + q;
+        ShearHistory& h = pairs.history[k];
+        h.spring = Vec3(b.sx[q], b.sy[q], b.sz[q]);
+        h.sliding = b.sliding[q] != 0.0;
+        ws.partner_force.col(k) = Vec3(-b.fx[q], -b.fy[q], -b.fz[q]);
+        ws.partner_torque.col(k) = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
+        if (b.touching[q] == 0.0) {
+            ws.pair_state[k] = PairState::apart;
+            continue;
+        }
+        ws.pair_state[k] = h.sliding ? PairState::slipping : PairState::sticking;
+        const Index i = pairs.owner[k];
+        p.f.col(i) += Vec3(b.fx[q], b.fy[q], b.fz[q]);
+        p.torque.col(i) += Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
+    }
+}
+
+void pair_forces(Particles& p,
+                 const std::array<HookeCundallStrack, kind_count * kind_count>& material,
                  bool radius_scaling, PairList& pairs, double dt, ForceWorkspace& ws) {
     const auto [lo, hi] = owner_range(pairs, p.size());
     for (Index i = lo; i < hi; ++i) {
-        const Vec3 xi = p.x.col(i);
-        const Vec3 vi = p.v.col(i);
-        const Vec3 wi = p.w.col(i);
-        const double ri = p.radius[i];
-        Vec3 fi = Vec3::Zero();
-        Vec3 ti = Vec3::Zero();
-        for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
-            const Index j = pairs.partner[k];
-            Vec3 d = p.x.col(j) - xi;
-            d[0] += pairs.shift_x[k];
-            const double rj = p.radius[j];
-            const double sum = ri + rj;
-            const double dist2 = d.squaredNorm();
-            if (dist2 >= sum * sum) {
-                pairs.history[k] = ShearHistory{};
-                ws.partner_force.col(k).setZero();
-                ws.partner_torque.col(k).setZero();
-                ws.pair_state[k] = PairState::apart;
-                continue;
-            }
-            const double dist = std::sqrt(dist2);
-            const Vec3 nrm = d * (1.0 / dist);
-            // The contact point splits the centre line in the ratio of the radii:
-            // it sits at x_i + arm_i = x_j - arm_j.
-            const double inv_sum = 1.0 / sum;
-            const Vec3 arm_i = (ri * inv_sum) * d;
-            const Vec3 arm_j = (rj * inv_sum) * d;
-            const Vec3 vrel = vi - p.v.col(j) + wi.cross(arm_i) + Vec3(p.w.col(j)).cross(arm_j);
-            const Vec3 vt = vrel - nrm * nrm.dot(vrel);
-            const double scale = radius_scaling ? sum * 0.25 : 1.0;
-            const ContactForce cf = evaluate(material[pairs.material[k]], nrm, sum - dist, vt, dt,
-                                             scale, pairs.history[k]);
-            const Vec3 force = cf.normal + cf.tangential;
-            fi += force;
-            ti += arm_i.cross(cf.tangential);
-            ws.partner_force.col(k) = -force;
-            ws.partner_torque.col(k) = arm_j.cross(cf.tangential);
-            ws.pair_state[k] = pairs.history[k].sliding ? PairState::slipping : PairState::sticking;
-        }
-        p.f.col(i) = fi;
-        p.torque.col(i) = ti;
+        p.f.col(i).setZero();
+        p.torque.col(i).setZero();
+    }
+    PairBatch b;
+    const Index end = pairs.owner_begin(hi);
+    for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += batch) {
+        const int count = static_cast<int>(std::min<Index>(batch, end - k0));
+        gather_batch(p, material, pairs, k0, count, b);
+        if (radius_scaling)
+            evaluate_batch<true>(dt, count, b);
+        else
+            evaluate_batch<false>(dt, count, b);
+        scatter_batch(p, pairs, k0, count, b, ws);
     }
 }
 

@@ -5,6 +5,7 @@
 #include "io/json_reader.hpp"
 #include "io/material_reader.hpp"
 #include "io/particle_file.hpp"
+#include "neighbor/spatial_order.hpp"
 #include "scene/sheared_layer.hpp"
 
 #include <cmath>
@@ -187,6 +188,9 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                                           kind_name(static_cast<Kind>(a)) + "\" and \"" +
                                           kind_name(static_cast<Kind>(b)) +
                                           "\" (both occur in the scene)");
+
+    // Memory order follows space (before bonds and boundary sets refer to indices).
+    if (p.size() > 0) sort_spatially(p, sim.box, 2.0 * p.radius.maxCoeff());
 
     // Bonds.
     if (doc.contains("bonds")) {

@@ -95,6 +95,7 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
     out.start.assign(n + 1, 0);
     if (n == 0) {
         out.partner.clear();
+        out.owner.clear();
         out.shift_x.clear();
         out.material.clear();
         out.history.clear();
@@ -155,6 +156,7 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
     for (Index i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + count[i];
     const Index pairs = out.start[n];
     out.partner.resize(pairs);
+    out.owner.resize(pairs);
     out.shift_x.resize(pairs);
     out.material.resize(pairs);
     out.history.assign(pairs, ShearHistory{});
@@ -168,6 +170,7 @@ void build_pair_list(const Particles& p, const Mat3X& x, const Box& box, double 
             Index k = out.start[i];
             for (const auto& [j, shift] : found) {
                 out.partner[k] = j;
+                out.owner[k] = i;
                 out.shift_x[k] = shift;
                 out.material[k] = material_row(p.group[i].kind, p.group[j].kind);
                 if (have_old) {

@@ -23,6 +23,7 @@ namespace gouge {
 struct PairList {
     std::vector<Index> start;            // size n + 1: pairs of owner i are [start[i], start[i+1])
     std::vector<Index> partner;          // j of each pair
+    std::vector<Index> owner;            // i of each pair (the inverse of start)
     std::vector<double> shift_x;         // periodic shift added to x_j - x_i
     std::vector<std::uint8_t> material;  // row of the material table
     std::vector<ShearHistory> history;
