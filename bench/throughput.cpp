@@ -1,11 +1,14 @@
 // Throughput of the solver on consolidated paper-like packings: particle-steps per second at 1 and
 // 2 threads, median of several repeats, measured side by side in one invocation.
 //
-// usage: bench_throughput [--sizes 2000,8000,32000] [--steps 2000] [--repeats 5]
-//                         [--threads 1,2] [--cache DIR] [--scene campaigns/scenes/paper.json]
+// usage: bench_throughput [--sizes 2000,8000,32000] [--tile 1,4,16,64] [--steps 2000]
+//                         [--repeats 5] [--threads 1,2] [--cache DIR]
+//                         [--scene campaigns/scenes/paper.json]
 // Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
 // 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it
-// with campaigns/scenes/shear_40MPa.json.
+// with campaigns/scenes/shear_40MPa.json. With --tile, the first size's packing is repeated
+// 1, 4, 16... times along the periodic X axis instead (the same grains, the same local
+// structure, any size without a new consolidation; contact springs start from zero).
 
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"
@@ -66,6 +69,70 @@ std::string consolidated(const std::string& scene_path, const fs::path& cache, l
     return file.string();
 }
 
+// The consolidated packing repeated `copies` times along X: particles, bonds (a bond across the
+// seam joins the next copy) and boundary sets replicated, the stress area scaled; the pair list is
+// built afresh (the frictionless consolidation leaves no shear springs to lose).
+Simulation tiled(const std::string& file, int copies) {
+    Simulation s = read_run_file(file).sim;
+    const Index n = s.p.size();
+    const double lx = s.box.lx;
+    const Id stride = *std::max_element(s.p.id.begin(), s.p.id.end()) + 1;
+    Simulation t = s;
+    Particles& q = t.p;
+    q.resize(n * copies);
+    for (int m = 0; m < copies; ++m) {
+        for (Index i = 0; i < n; ++i) {
+            const Index k = i + m * n;
+            q.x.col(k) = s.p.x.col(i) + Vec3(m * lx, 0.0, 0.0);
+            q.v.col(k) = s.p.v.col(i);
+            q.w.col(k) = s.p.w.col(i);
+            q.radius[k] = s.p.radius[i];
+            q.mass[k] = s.p.mass[i];
+            q.inv_mass[k] = s.p.inv_mass[i];
+            q.inv_inertia[k] = s.p.inv_inertia[i];
+            q.id[k] = s.p.id[i] + m * stride;
+            q.group[k] = s.p.group[i];
+        }
+    }
+    t.box.lx = lx * copies;
+    t.bonds = Bonds{};
+    t.bonds.law = s.bonds.law;
+    for (int m = 0; m < copies; ++m) {
+        for (Index b = 0; b < s.bonds.size(); ++b) {
+            // shift_x = +-lx: the partner is the image in the next (previous) copy.
+            const int hop = static_cast<int>(std::lround(s.bonds.shift_x[b] / lx));
+            const int mj = ((m + hop) % copies + copies) % copies;
+            Index i = s.bonds.i[b] + m * n, j = s.bonds.j[b] + mj * n;
+            double shift = s.bonds.shift_x[b] + (m - mj) * lx;
+            if (i > j) std::swap(i, j), shift = -shift;
+            t.bonds.i.push_back(i);
+            t.bonds.j.push_back(j);
+            t.bonds.r0.push_back(s.bonds.r0[b]);
+            t.bonds.shift_x.push_back(shift);
+        }
+    }
+    t.bonds.index(q.size());
+    for (size_t k = 0; k < s.sets.size(); ++k) {
+        const BoundarySet& from = s.sets[k];
+        BoundarySet& set = t.sets[k];
+        const Index members = static_cast<Index>(from.members.size());
+        set.members.clear();
+        set.x0.resize(3, members * copies);
+        for (int m = 0; m < copies; ++m) {
+            for (Index r = 0; r < members; ++r) {
+                set.members.push_back(from.members[r] + m * n);
+                set.x0.col(r + m * members) = from.x0.col(r) + Vec3(m * lx, 0.0, 0.0);
+            }
+        }
+        for (AxisMotion& a : set.axis)
+            if (a.servo) a.servo->load *= copies;
+    }
+    t.observe.area *= copies;
+    t.pairs = PairList{};
+    t.prepare();
+    return t;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,6 +140,7 @@ int main(int argc, char** argv) {
     long steps = 2000;
     int repeats = 5;
     std::vector<long> threads = {1, 2};
+    std::vector<long> tiles;
     fs::path cache = "build/bench-cache";
     std::string scene = "campaigns/scenes/paper.json";
     for (int a = 1; a < argc; ++a) {
@@ -87,6 +155,8 @@ int main(int argc, char** argv) {
             steps = std::stol(next());
         else if (arg == "--repeats")
             repeats = std::stoi(next());
+        else if (arg == "--tile")
+            tiles = parse_list(next());
         else if (arg == "--threads")
             threads = parse_list(next());
         else if (arg == "--cache")
@@ -94,8 +164,8 @@ int main(int argc, char** argv) {
         else if (arg == "--scene")
             scene = next();
         else {
-            std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--repeats R] "
-                         "[--threads 1,2] [--cache DIR] [--scene FILE]\n";
+            std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--tile 1,4,16] "
+                         "[--repeats R] [--threads 1,2] [--cache DIR] [--scene FILE]\n";
             return arg == "--help" || arg == "-h" ? 0 : 2;
         }
     }
@@ -110,23 +180,31 @@ int main(int argc, char** argv) {
     for (long t : threads) std::printf(" %13ldT", t);
     if (threads.size() > 1) std::printf(" %5ldT / %ldT", threads.back(), threads.front());
     std::printf("\n");
-    for (long target : sizes) {
+    // One case per size, or per tile factor of the first size's packing.
+    std::vector<std::pair<long, long>> cases;  // (size, copies)
+    if (tiles.empty())
+        for (long s : sizes) cases.emplace_back(s, 1);
+    else
+        for (long t : tiles) cases.emplace_back(sizes.front(), t);
+    for (const auto& [target, copies] : cases) {
         const std::string file = consolidated(scene, cache, target);
+        // Tiling loads a whole scene: do it once per case, and copy it for every repeat.
+        const Simulation base = copies > 1 ? tiled(file, static_cast<int>(copies)) : Simulation{};
         std::vector<std::vector<double>> rate(threads.size());
         long n = 0, pairs = 0, contacts = 0;
         for (int r = 0; r < repeats; ++r) {
             for (size_t t = 0; t < threads.size(); ++t) {  // interleaved: drifts hit all alike
                 omp_set_num_threads(static_cast<int>(threads[t]));
-                RestoredRun run = read_run_file(file);
-                apply_drive_patch(run.sim, shear, "bench shear patch");
-                run.sim.sample_every = 100;
+                Simulation sim = copies > 1 ? base : read_run_file(file).sim;
+                apply_drive_patch(sim, shear, "bench shear patch");
+                sim.sample_every = 100;
                 const auto start = std::chrono::steady_clock::now();
-                run.sim.advance(steps);
+                sim.advance(steps);
                 const double s =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                n = run.sim.p.size();
-                pairs = run.sim.pairs.pair_count();
-                contacts = static_cast<long>(run.sim.series.column("contacts").back());
+                n = sim.p.size();
+                pairs = sim.pairs.pair_count();
+                contacts = static_cast<long>(sim.series.column("contacts").back());
                 rate[t].push_back(static_cast<double>(steps) * n / s);
             }
         }

@@ -164,14 +164,18 @@ void scatter_batch(Particles& p, PairList& pairs, Index k0, int count, const Pai
     for (int q = 0; q < count; ++q) {
         const Index k = k0 + q;
         ShearHistory& h = pairs.history[k];
+        if (b.touching[q] == 0.0) {
+            // Nothing to write for an open pair (about a third of them): the gather skips it by
+            // its state, and its history is cleared once.
+            ws.pair_state[k] = PairState::apart;
+            if (h.sliding || h.spring[0] != 0.0 || h.spring[1] != 0.0 || h.spring[2] != 0.0)
+                h = ShearHistory{};
+            continue;
+        }
         h.spring = Vec3(b.sx[q], b.sy[q], b.sz[q]);
         h.sliding = b.sliding[q] != 0.0;
         ws.partner_force.col(k) = Vec3(-b.fx[q], -b.fy[q], -b.fz[q]);
         ws.partner_torque.col(k) = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
-        if (b.touching[q] == 0.0) {
-            ws.pair_state[k] = PairState::apart;
-            continue;
-        }
         ws.pair_state[k] = h.sliding ? PairState::slipping : PairState::sticking;
         const Index i = pairs.owner[k];
         p.f.col(i) += Vec3(b.fx[q], b.fy[q], b.fz[q]);
@@ -233,6 +237,7 @@ void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& b
     Vec3 t = p.torque.col(i);
     for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
         const Index k = pairs.reverse_pair[r];
+        if (ws.pair_state[k] == PairState::apart) continue;
         f += ws.partner_force.col(k);
         t += ws.partner_torque.col(k);
     }
