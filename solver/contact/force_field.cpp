@@ -74,9 +74,12 @@ struct PairBatch {
     alignas(64) double tix[batch], tiy[batch], tiz[batch], tjx[batch], tjy[batch], tjz[batch];
 };
 
-void gather_batch(const Particles& p,
-                  const std::array<HookeCundallStrack, kind_count * kind_count>& material,
-                  const PairList& pairs, Index k0, int count, PairBatch& b) {
+// (The batch stages stay out of line so that a profile can tell them apart; one call per 64
+// pairs costs nothing.)
+[[gnu::noinline]] void
+gather_batch(const Particles& p,
+             const std::array<HookeCundallStrack, kind_count * kind_count>& material,
+             const PairList& pairs, Index k0, int count, PairBatch& b) {
     const double* x = p.x.data();
     const double* v = p.v.data();
     const double* w = p.w.data();
@@ -111,7 +114,7 @@ void gather_batch(const Particles& p,
 }
 
 template <bool radius_scaling>  // a template parameter: a run-time flag blocks vectorisation
-void evaluate_batch(double dt, int count, PairBatch& b) {
+[[gnu::noinline]] void evaluate_batch(double dt, int count, PairBatch& b) {
 #pragma omp simd
     for (int q = 0; q < count; ++q) {
         const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
@@ -159,8 +162,8 @@ void evaluate_batch(double dt, int count, PairBatch& b) {
     }
 }
 
-void scatter_batch(Particles& p, PairList& pairs, Index k0, int count, const PairBatch& b,
-                   ForceWorkspace& ws) {
+[[gnu::noinline]] void scatter_batch(Particles& p, PairList& pairs, Index k0, int count,
+                                     const PairBatch& b, ForceWorkspace& ws) {
     for (int q = 0; q < count; ++q) {
         const Index k = k0 + q;
         ShearHistory& h = pairs.history[k];

@@ -37,11 +37,13 @@ protected:
     // ctest runs every test in its own process: the uninterrupted baseline lives in the build
     // folder, so later tests find it done and `campaign run` there is an instant resume.
     static void SetUpTestSuite() {
-        // Keyed by the smoke campaign's and scene's text: an edited study gets a fresh folder.
+        // Keyed by the smoke campaign's and scene's text and by the build of the campaign binary:
+        // an edited study or a rebuilt solver gets a fresh folder.
         std::stringstream text;
-        text << std::ifstream(smoke).rdbuf()
-             << std::ifstream(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json")
-                    .rdbuf();
+        text
+            << std::ifstream(smoke).rdbuf()
+            << std::ifstream(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json").rdbuf()
+            << fs::last_write_time(bin).time_since_epoch().count();
         root = new fs::path(fs::path(GOUGE_BINARY_DIR) / "test-campaigns" /
                             std::to_string(std::hash<std::string>{}(text.str())));
         fs::create_directories(*root);
