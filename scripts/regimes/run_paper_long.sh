@@ -2,7 +2,10 @@
 # Paper-size reference runs of docs/regimes.md §4.5 (one thread, one run at a time).
 # 40 MPa: frictionless consolidation, a 1 L0 pre-shear at V = 0.2 to the critical state (the paper
 # sheared ~300 t0; this budget cannot), then the paper's V = 0.004 for SHEAR_T0.
-# 4 MPa: frictionless consolidation, then V = 0.004 for SHEAR_T0 (its plateau comes within ~1 t0).
+# 4 MPa: frictionless consolidation to t = 12, then V = 0.004 for SHEAR_T0 (its plateau comes within
+# ~1 t0). At paper size the 4 MPa consolidation does not meet the scene's settle rule (K stays
+# ~4-20 under damping 100 with servo gains 1e-5 and 3e-6: the layer keeps creeping), so it stops
+# at a fixed time, with sigma_n within 1 %.
 # ~75 s of compute per t0 on one core; about an hour in all with the defaults.
 # Usage: scripts/regimes/run_paper_long.sh [OUTDIR] [SHEAR_T0]   (defaults /tmp/regimes, 15)
 set -euo pipefail
@@ -19,7 +22,8 @@ pre_end=$(add "$(end_time "$O/paper_c40.h5")" 5)
 [ -f "$O/paper_long40.h5" ] || $DEM run --restart "$O/paper_pre40.h5" --drive $S/shear_40MPa.json \
     --out "$O/paper_long40.h5" --until "$(add "$pre_end" "$T")" --threads 1 --checkpoint-every 2
 
-[ -f "$O/paper_c4.h5" ] || $DEM run $S/paper_4MPa.json --out "$O/paper_c4.h5" --threads 1
+[ -f "$O/paper_c4.h5" ] || $DEM run $S/paper_4MPa.json --out "$O/paper_c4.h5" --threads 1 \
+    --until 12
 [ -f "$O/paper_long4.h5" ] || $DEM run --restart "$O/paper_c4.h5" --drive $S/shear_4MPa.json \
     --out "$O/paper_long4.h5" --until "$(add "$(end_time "$O/paper_c4.h5")" "$T")" --threads 1 \
     --checkpoint-every 2
