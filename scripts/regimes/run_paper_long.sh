@@ -4,8 +4,8 @@
 # sheared ~300 t0; this budget cannot), then the paper's V = 0.004 for SHEAR_T0.
 # 4 MPa: frictionless consolidation to t = 12, then V = 0.004 for SHEAR_T0 (its plateau comes within
 # ~1 t0). At paper size the 4 MPa consolidation does not meet the scene's settle rule (K stays
-# ~4-20 under damping 100 with servo gains 1e-5 and 3e-6: the layer keeps creeping), so it stops
-# at a fixed time, with sigma_n within 1 %.
+# ~4-20 under damping 100 with servo gains 1e-5 and 3e-6: the layer keeps creeping), so it runs a
+# copy of the scene without the settle rule to t = 12, where sigma_n is within 1 %.
 # ~75 s of compute per t0 on one core; about an hour in all with the defaults.
 # Usage: scripts/regimes/run_paper_long.sh [OUTDIR] [SHEAR_T0]   (defaults /tmp/regimes, 15)
 set -euo pipefail
@@ -22,8 +22,11 @@ pre_end=$(add "$(end_time "$O/paper_c40.h5")" 5)
 [ -f "$O/paper_long40.h5" ] || $DEM run --restart "$O/paper_pre40.h5" --drive $S/shear_40MPa.json \
     --out "$O/paper_long40.h5" --until "$(add "$pre_end" "$T")" --threads 1 --checkpoint-every 2
 
-[ -f "$O/paper_c4.h5" ] || $DEM run $S/paper_4MPa.json --out "$O/paper_c4.h5" --threads 1 \
-    --until 12
+if [ ! -f "$O/paper_c4.h5" ]; then
+    /usr/bin/python3 -c "import json, sys; d = json.load(open(sys.argv[1])); d['run'].pop('settle')
+json.dump(d, open(sys.argv[2], 'w'), indent=1)" $S/paper_4MPa.json "$O/paper_4MPa_fixed_time.json"
+    $DEM run "$O/paper_4MPa_fixed_time.json" --out "$O/paper_c4.h5" --threads 1 --until 12
+fi
 [ -f "$O/paper_long4.h5" ] || $DEM run --restart "$O/paper_c4.h5" --drive $S/shear_4MPa.json \
     --out "$O/paper_long4.h5" --until "$(add "$(end_time "$O/paper_c4.h5")" "$T")" --threads 1 \
     --checkpoint-every 2
