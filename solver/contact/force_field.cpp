@@ -68,8 +68,8 @@ struct PairBatch {
     alignas(64) double kn[batch], ks[batch], mu_s[batch], mu_d[batch];
     // contact history in, then out
     alignas(64) double sx[batch], sy[batch], sz[batch], sliding[batch];
-    // outputs: touching (1/0), force on i, torques on i and j
-    alignas(64) double touching[batch];
+    // outputs: state, force on i, torques on i and j (zeros for an open pair)
+    alignas(64) double state[batch];  // PairState as a number: apart 0, sticking 1, slipping 2
     alignas(64) double fx[batch], fy[batch], fz[batch];
     alignas(64) double tix[batch], tiy[batch], tiz[batch], tjx[batch], tjy[batch], tjz[batch];
 };
@@ -144,8 +144,7 @@ template <bool radius_scaling>  // a template parameter: a run-time flag blocks 
         hooke_cundall_strack(b.kn[q], b.ks[q], b.mu_s[q], b.mu_d[q], nx, ny, nz, sum - dist, vtx,
                              vty, vtz, dt, scale, sx, sy, sz, sliding, fn, ftx, fty, ftz);
         // An open contact forgets its spring and exerts nothing.
-        const double on = touching ? 1.0 : 0.0;
-        b.touching[q] = on;
+        b.state[q] = touching ? (sliding != 0.0 ? 2.0 : 1.0) : 0.0;
         b.sx[q] = touching ? sx : 0.0;
         b.sy[q] = touching ? sy : 0.0;
         b.sz[q] = touching ? sz : 0.0;
@@ -166,20 +165,15 @@ template <bool radius_scaling>  // a template parameter: a run-time flag blocks 
                                      const PairBatch& b, ForceWorkspace& ws) {
     for (int q = 0; q < count; ++q) {
         const Index k = k0 + q;
+        // Branch-free: an open pair (about a third) stores its zeros like any other. A branch on
+        // "touching" here mispredicts on real packings (measured: 1.35x slower at 8k than on a
+        // periodically repeated packing whose pattern the predictor learns).
         ShearHistory& h = pairs.history[k];
-        if (b.touching[q] == 0.0) {
-            // Nothing to write for an open pair (about a third of them): the gather skips it by
-            // its state, and its history is cleared once.
-            ws.pair_state[k] = PairState::apart;
-            if (h.sliding || h.spring[0] != 0.0 || h.spring[1] != 0.0 || h.spring[2] != 0.0)
-                h = ShearHistory{};
-            continue;
-        }
         h.spring = Vec3(b.sx[q], b.sy[q], b.sz[q]);
         h.sliding = b.sliding[q] != 0.0;
         ws.partner_force.col(k) = Vec3(-b.fx[q], -b.fy[q], -b.fz[q]);
         ws.partner_torque.col(k) = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
-        ws.pair_state[k] = h.sliding ? PairState::slipping : PairState::sticking;
+        ws.pair_state[k] = static_cast<PairState>(static_cast<std::uint8_t>(b.state[q]));
         const Index i = pairs.owner[k];
         p.f.col(i) += Vec3(b.fx[q], b.fy[q], b.fz[q]);
         p.torque.col(i) += Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
@@ -240,7 +234,6 @@ void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& b
     Vec3 t = p.torque.col(i);
     for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
         const Index k = pairs.reverse_pair[r];
-        if (ws.pair_state[k] == PairState::apart) continue;
         f += ws.partner_force.col(k);
         t += ws.partner_torque.col(k);
     }
