@@ -69,16 +69,11 @@ namespace {
 // The per-particle test after a drift: finite, below the speed limit (else a blow-up), and
 // whether it moved more than half the skin since the pair list was built (then rebuild).
 struct StepCheck {
-    double speed_limit = 0.0;
     double speed_limit2 = 0.0;
     double rebuild_d2 = 0.0;
 
-    StepCheck(const Particles& p, const PairList& pairs, double dt) {
-        const double rmin = p.size() > 0 ? p.radius.minCoeff() : 1.0;
-        speed_limit = 0.05 * rmin / dt;  // 5% of the smallest radius per step
-        speed_limit2 = speed_limit * speed_limit;
-        rebuild_d2 = 0.25 * pairs.skin * pairs.skin;
-    }
+    StepCheck(double speed_limit, double skin)
+        : speed_limit2(speed_limit * speed_limit), rebuild_d2(0.25 * skin * skin) {}
     // Sets `bad` (max index of a failing particle) and `rebuild`.
     void operator()(const Particles& p, const PairList& pairs, Index i, Index& bad,
                     bool& rebuild) const {
@@ -96,12 +91,12 @@ struct StepCheck {
 void Simulation::check_and_maybe_rebuild() {
     // One pass: finiteness, speed limit (blow-up) and displacement since the build.
     const Index n = p.size();
-    const StepCheck check(p, pairs, dt);
+    const StepCheck check(speed_limit, pairs.skin);
     Index bad = -1;
     bool rebuild = false;
 #pragma omp parallel for schedule(static) reduction(max : bad) reduction(|| : rebuild)
     for (Index i = 0; i < n; ++i) check(p, pairs, i, bad, rebuild);
-    if (bad >= 0) report_blow_up(check.speed_limit);
+    if (bad >= 0) report_blow_up();
     if (rebuild) rebuild_pairs();
 }
 
@@ -112,7 +107,7 @@ void Simulation::fused_euler_step() {
     // is bit for bit the same as the unfused step. Prescribed particles are checked after they
     // are placed, as in the unfused step.
     const Index n = p.size();
-    const StepCheck check(p, pairs, dt);
+    const StepCheck check(speed_limit, pairs.skin);
     size_workspace(pairs, bonds, ws);
     Index bad = -1;
     bool rebuild = false;
@@ -131,35 +126,32 @@ void Simulation::fused_euler_step() {
     ++step;
     for (const BoundarySet& b : sets) place(b, p, time());
     for (Index i : prescribed) check(p, pairs, i, bad, rebuild);
-    if (bad >= 0) report_blow_up(check.speed_limit);
+    if (bad >= 0) report_blow_up();
     if (rebuild) rebuild_pairs();
 }
 
-void Simulation::report_blow_up(double speed_limit) const {
-    {
-        // Name the first offending particle (serial, only on failure).
-        const Index n = p.size();
-        for (Index i = 0; i < n; ++i) {
-            const char* what = nullptr;
-            double value = 0.0;
-            if (!p.x.col(i).allFinite())
-                what = "position", value = p.x.col(i).norm();
-            else if (!p.v.col(i).allFinite())
-                what = "velocity", value = p.v.col(i).norm();
-            else if (!p.w.col(i).allFinite())
-                what = "angular velocity", value = p.w.col(i).norm();
-            else if (p.v.col(i).norm() > speed_limit)
-                what = "speed", value = p.v.col(i).norm();
-            else if (p.w.col(i).norm() * p.radius[i] > speed_limit)
-                what = "surface speed (w r)", value = p.w.col(i).norm() * p.radius[i];
-            if (!what) continue;
-            std::ostringstream msg;
-            msg << "blow-up at step " << step << " (t = " << time() << "): particle id " << p.id[i]
-                << " " << what << " = " << value << " (limit " << speed_limit
-                << ": 5% of the smallest radius per step); dt = " << dt
-                << " is too large for the contact stiffness, or the scene is unstable";
-            throw NumericalError(msg.str());
-        }
+void Simulation::report_blow_up() const {
+    // Name the first offending particle (serial, only on failure).
+    for (Index i = 0; i < p.size(); ++i) {
+        const char* what = nullptr;
+        double value = 0.0;
+        if (!p.x.col(i).allFinite())
+            what = "position", value = p.x.col(i).norm();
+        else if (!p.v.col(i).allFinite())
+            what = "velocity", value = p.v.col(i).norm();
+        else if (!p.w.col(i).allFinite())
+            what = "angular velocity", value = p.w.col(i).norm();
+        else if (p.v.col(i).norm() > speed_limit)
+            what = "speed", value = p.v.col(i).norm();
+        else if (p.w.col(i).norm() * p.radius[i] > speed_limit)
+            what = "surface speed (w r)", value = p.w.col(i).norm() * p.radius[i];
+        if (!what) continue;
+        std::ostringstream msg;
+        msg << "blow-up at step " << step << " (t = " << time() << "): particle id " << p.id[i]
+            << " " << what << " = " << value << " (limit " << speed_limit
+            << ": 5% of the smallest radius per step); dt = " << dt
+            << " is too large for the contact stiffness, or the scene is unstable";
+        throw NumericalError(msg.str());
     }
     // The check above tests squared values; at the rounding edge the norms may not exceed.
     std::ostringstream msg;
@@ -179,11 +171,13 @@ void Simulation::advance(std::int64_t steps,
     // Samples are taken where forces and positions belong to the same instant: for symplectic
     // Euler right after the force evaluation of step n (velocities are then v(t_n - dt/2)); for
     // velocity Verlet at the end of the step.
+    // Fixed during a call: who is prescribed, and the blow-up speed limit.
     prescribed.clear();
     for (Index i = 0; i < p.size(); ++i)
         if (p.inv_mass[i] == 0.0) prescribed.push_back(i);
+    speed_limit = 0.05 * (p.size() > 0 ? p.radius.minCoeff() : 1.0) / dt;
     for (std::int64_t s = 0; s < steps; ++s) {
-        if (integrator == Integrator::symplectic_euler && !(step % sample_every == 0) &&
+        if (integrator == Integrator::symplectic_euler && step % sample_every != 0 &&
             !dense(time())) {
             fused_euler_step();
         } else if (integrator == Integrator::velocity_verlet) {

@@ -66,8 +66,10 @@ private:
     bool dense(double t) const;
     void check_and_maybe_rebuild();
     void fused_euler_step();
-    [[noreturn]] void report_blow_up(double speed_limit) const;
+    [[noreturn]] void report_blow_up() const;
+    // Set by advance() for its steps:
     std::vector<Index> prescribed;  // particles with inv_mass = 0, placed by their boundary set
+    double speed_limit = 0.0;       // blow-up limit: 5% of the smallest radius per step
 };
 
 }  // namespace gouge
