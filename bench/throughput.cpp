@@ -3,17 +3,19 @@
 //
 // usage: bench_throughput [--sizes 2000,8000,32000] [--tile 1,4,16,64] [--steps 2000]
 //                         [--repeats 5] [--threads 1,2] [--cache DIR]
-//                         [--scene campaigns/scenes/paper.json]
+//                         [--scene campaigns/scenes/paper.json] [--round-trip]
 // Each size is the paper scene with Lx scaled to reach about that many particles, consolidated at
 // 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it
 // with campaigns/scenes/shear_40MPa.json. With --tile, the first size's packing is repeated
 // 1, 4, 16... times along the periodic X axis instead (the same grains, the same local
 // structure, any size without a new consolidation; contact springs start from zero).
 
+#include "core_latency.hpp"
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
 #include "io/scene_loader.hpp"
+#include "neighbor/spatial_order.hpp"
 
 #include <omp.h>
 
@@ -69,10 +71,31 @@ std::string consolidated(const std::string& scene_path, const fs::path& cache, l
     return file.string();
 }
 
+// Particle order[k] moved to place k, with the bonds and boundary sets renumbered to follow.
+// The pair list is dropped (prepare() builds it afresh).
+void renumber(Simulation& s, const std::vector<Index>& order) {
+    const Index n = s.p.size();
+    std::vector<Index> place(n);
+    for (Index k = 0; k < n; ++k) place[order[k]] = k;
+    permute(s.p, order);
+    for (Index b = 0; b < s.bonds.size(); ++b) {
+        Index i = place[s.bonds.i[b]], j = place[s.bonds.j[b]];
+        if (i > j) std::swap(i, j), s.bonds.shift_x[b] = -s.bonds.shift_x[b];
+        s.bonds.i[b] = i;
+        s.bonds.j[b] = j;
+    }
+    s.bonds.index(n);
+    for (BoundarySet& set : s.sets)
+        for (Index& m : set.members) m = place[m];
+    s.pairs = PairList{};
+}
+
 // The consolidated packing repeated `copies` times along X: particles, bonds (a bond across the
-// seam joins the next copy) and boundary sets replicated, the stress area scaled; the pair list is
-// built afresh (the frictionless consolidation leaves no shear springs to lose).
-Simulation tiled(const std::string& file, int copies) {
+// seam joins the next copy) and boundary sets replicated, the stress area scaled. Then sorted in
+// the solver's spatial order, as a scene is when it is loaded (older cached packings were written
+// in an older order). The pair list is built afresh (the frictionless consolidation leaves no
+// shear springs to lose).
+Simulation packing(const std::string& file, int copies) {
     Simulation s = read_run_file(file).sim;
     const Index n = s.p.size();
     const double lx = s.box.lx;
@@ -128,7 +151,7 @@ Simulation tiled(const std::string& file, int copies) {
             if (a.servo) a.servo->load *= copies;
     }
     t.observe.area *= copies;
-    t.pairs = PairList{};
+    renumber(t, spatial_order(t.p, t.box, 2.0 * t.p.radius.maxCoeff()));
     t.prepare();
     return t;
 }
@@ -163,9 +186,13 @@ int main(int argc, char** argv) {
             cache = next();
         else if (arg == "--scene")
             scene = next();
-        else {
-            std::cerr << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--tile 1,4,16] "
-                         "[--repeats R] [--threads 1,2] [--cache DIR] [--scene FILE]\n";
+        else if (arg == "--round-trip") {  // only the core-to-core figure (for bench/peers)
+            std::printf("%.0f\n", bench::core_round_trip_ns());
+            return 0;
+        } else {
+            std::cerr
+                << "usage: bench_throughput [--sizes a,b,c] [--steps N] [--tile 1,4,16] "
+                   "[--repeats R] [--threads 1,2] [--cache DIR] [--scene FILE] [--round-trip]\n";
             return arg == "--help" || arg == "-h" ? 0 : 2;
         }
     }
@@ -176,6 +203,7 @@ int main(int argc, char** argv) {
         std::cerr << "bench_throughput: --threads needs positive thread counts, e.g. 1,2\n";
         return 2;
     }
+    const double round_trip_before = bench::core_round_trip_ns();
     std::printf("%-10s %-8s %-8s", "particles", "pairs", "contacts");
     for (long t : threads) std::printf(" %13ldT", t);
     if (threads.size() > 1) std::printf(" %5ldT / %ldT", threads.back(), threads.front());
@@ -188,14 +216,14 @@ int main(int argc, char** argv) {
         for (long t : tiles) cases.emplace_back(sizes.front(), t);
     for (const auto& [target, copies] : cases) {
         const std::string file = consolidated(scene, cache, target);
-        // Tiling loads a whole scene: do it once per case, and copy it for every repeat.
-        const Simulation base = copies > 1 ? tiled(file, static_cast<int>(copies)) : Simulation{};
+        // Built once per case, and copied for every repeat.
+        const Simulation base = packing(file, static_cast<int>(copies));
         std::vector<std::vector<double>> rate(threads.size());
         long n = 0, pairs = 0, contacts = 0;
         for (int r = 0; r < repeats; ++r) {
             for (size_t t = 0; t < threads.size(); ++t) {  // interleaved: drifts hit all alike
                 omp_set_num_threads(static_cast<int>(threads[t]));
-                Simulation sim = copies > 1 ? base : read_run_file(file).sim;
+                Simulation sim = base;
                 apply_drive_patch(sim, shear, "bench shear patch");
                 sim.sample_every = 100;
                 const auto start = std::chrono::steady_clock::now();
@@ -215,5 +243,9 @@ int main(int argc, char** argv) {
     }
     std::printf("particle-steps per second, median of %d repeats of %ld steps each\n", repeats,
                 steps);
+    // Two-thread ratios depend on where the host runs the two vCPUs; say where they ran.
+    std::printf("core-to-core round trip: %.0f ns before, %.0f ns after (~150: one core complex, "
+                "~450: across; see bench/core_latency.hpp)\n",
+                round_trip_before, bench::core_round_trip_ns());
     return 0;
 }

@@ -410,6 +410,21 @@ def cpu_model():
     return "unknown"
 
 
+def core_round_trip(args):
+    """ns for a cache line to go from one core to the other and back (None without the bench).
+
+    The host places a VM's vCPUs: ~150 ns on one core complex, ~450 across. Two-process ratios
+    move with it, so the table says which it was."""
+    exe = os.path.join(os.path.dirname(args.dem), "bench_throughput")
+    if not os.access(exe, os.X_OK):
+        return None
+    out = subprocess.run([exe, "--round-trip"], stdout=subprocess.PIPE, text=True)
+    try:
+        return float(out.stdout.strip())
+    except ValueError:
+        return None
+
+
 def available(code, args):
     if code == "gouge":
         return os.access(args.dem, os.X_OK), "no executable " + args.dem
@@ -618,8 +633,13 @@ def main():
         if args.sanity_steps % 4 or args.sanity_steps < 4:
             ap.error("--sanity-steps must be a multiple of 4")
         sanity(args, codes)
+    round_trip = [core_round_trip(args)]
     rows = benchmark(args, codes, args.sizes)
+    round_trip.append(core_round_trip(args))
     print_table(rows, codes, args)
+    if None not in round_trip:
+        print("core-to-core round trip: %.0f ns before, %.0f ns after (~150: one core complex, "
+              "~450: across)" % tuple(round_trip))
     write_csv(rows, args)
 
 

@@ -24,28 +24,32 @@ template <class Vector> void permute_entries(Vector& a, const std::vector<Index>
 
 }  // namespace
 
-void sort_spatially(Particles& p, const Box& box, double cell) {
+std::vector<Index> spatial_order(const Particles& p, const Box& box, double cell) {
     const Index n = p.size();
-    if (n < 2 || !(cell > 0.0)) return;
+    std::vector<Index> order(n);
+    std::iota(order.begin(), order.end(), Index{0});
+    if (n < 2 || !(cell > 0.0)) return order;
     const Eigen::Vector3d lo = p.x.rowwise().minCoeff();
     const Eigen::Vector3d hi = p.x.rowwise().maxCoeff();
     auto cells_along = [&](int a) {
         const double extent = (a == 0 && box.periodic_x) ? box.lx : hi[a] - lo[a];
         return std::max<std::int64_t>(1, static_cast<std::int64_t>(extent / cell) + 1);
     };
-    const std::int64_t nx = cells_along(0), nz = cells_along(2);
+    const std::int64_t ny = cells_along(1), nz = cells_along(2);
     std::vector<std::int64_t> key(n);
     for (Index i = 0; i < n; ++i) {
         double x = p.x(0, i) - lo[0];
         if (box.periodic_x) x = p.x(0, i) - box.lx * std::floor(p.x(0, i) / box.lx);
-        const auto cx = std::min(nx - 1, static_cast<std::int64_t>(x / cell));
-        const auto cy = static_cast<std::int64_t>((p.x(1, i) - lo[1]) / cell);
+        const auto cx = static_cast<std::int64_t>(x / cell);
+        const auto cy = std::min(ny - 1, static_cast<std::int64_t>((p.x(1, i) - lo[1]) / cell));
         const auto cz = std::min(nz - 1, static_cast<std::int64_t>((p.x(2, i) - lo[2]) / cell));
-        key[i] = (cy * nz + cz) * nx + cx;
+        key[i] = (cx * ny + cy) * nz + cz;
     }
-    std::vector<Index> order(n);
-    std::iota(order.begin(), order.end(), Index{0});
     std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return key[a] < key[b]; });
+    return order;
+}
+
+void permute(Particles& p, const std::vector<Index>& order) {
     permute_columns(p.x, order);
     permute_columns(p.v, order);
     permute_columns(p.w, order);
@@ -57,6 +61,10 @@ void sort_spatially(Particles& p, const Box& box, double cell) {
     permute_entries(p.inv_inertia, order);
     permute_entries(p.id, order);
     permute_entries(p.group, order);
+}
+
+void sort_spatially(Particles& p, const Box& box, double cell) {
+    permute(p, spatial_order(p, box, cell));
 }
 
 }  // namespace gouge
