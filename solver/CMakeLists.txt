@@ -30,8 +30,11 @@ target_link_libraries(gouge_solver
     PRIVATE gouge_warnings)
 # Eigen stays scalar: its arithmetic is then the same whatever -march says (the solver's own SIMD
 # loops do the vector work), and GCC 12's AVX-512 headers raise no false warnings inside Eigen.
-target_compile_definitions(gouge_solver PUBLIC EIGEN_DONT_PARALLELIZE EIGEN_DONT_VECTORIZE
-    PRIVATE GOUGE_VERSION="${PROJECT_VERSION}" GOUGE_GIT_HASH="${GOUGE_GIT_HASH}")
+target_compile_definitions(gouge_solver PUBLIC EIGEN_DONT_PARALLELIZE EIGEN_DONT_VECTORIZE)
+# The provenance strings go to the one file that writes them: a new commit then recompiles one
+# file, not the whole solver.
+set_source_files_properties(io/run_file.cpp PROPERTIES
+    COMPILE_DEFINITIONS "GOUGE_VERSION=\"${PROJECT_VERSION}\";GOUGE_GIT_HASH=\"${GOUGE_GIT_HASH}\"")
 
 add_executable(dem app/dem.cpp)
 target_link_libraries(dem PRIVATE gouge_solver CLI11::CLI11 gouge_warnings)
