@@ -8,7 +8,9 @@
 // 40 MPa once and cached in DIR (default build/bench-cache); the timed part shears it
 // with campaigns/scenes/shear_40MPa.json. With --tile, the first size's packing is repeated
 // 1, 4, 16... times along the periodic X axis instead (the same grains, the same local
-// structure, any size without a new consolidation; contact springs start from zero).
+// structure, any size without a new consolidation). Every packing is re-sorted in the solver's
+// spatial order and its pair list built afresh: contact springs start from zero (the
+// frictionless consolidation leaves none to lose).
 
 #include "core_latency.hpp"
 #include "engine/runner.hpp"
@@ -25,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,9 +88,23 @@ void renumber(Simulation& s, const std::vector<Index>& order) {
         s.bonds.j[b] = j;
     }
     s.bonds.index(n);
-    for (BoundarySet& set : s.sets)
-        for (Index& m : set.members) m = place[m];
+    for (BoundarySet& set : s.sets) {
+        // Members stay ascending (the set's invariant, and its force sum's order), x0 with them.
+        std::vector<Index> by_place(set.members.size());
+        std::iota(by_place.begin(), by_place.end(), Index{0});
+        std::sort(by_place.begin(), by_place.end(),
+                  [&](Index a, Index b) { return place[set.members[a]] < place[set.members[b]]; });
+        std::vector<Index> members(by_place.size());
+        Mat3X x0(3, static_cast<Index>(by_place.size()));
+        for (size_t r = 0; r < by_place.size(); ++r) {
+            members[r] = place[set.members[by_place[r]]];
+            x0.col(static_cast<Index>(r)) = set.x0.col(by_place[r]);
+        }
+        set.members = std::move(members);
+        set.x0 = std::move(x0);
+    }
     s.pairs = PairList{};
+    s.forces_current = false;
 }
 
 // The consolidated packing repeated `copies` times along X: particles, bonds (a bond across the
@@ -244,8 +261,12 @@ int main(int argc, char** argv) {
     std::printf("particle-steps per second, median of %d repeats of %ld steps each\n", repeats,
                 steps);
     // Two-thread ratios depend on where the host runs the two vCPUs; say where they ran.
-    std::printf("core-to-core round trip: %.0f ns before, %.0f ns after (~150: one core complex, "
-                "~450: across; see bench/core_latency.hpp)\n",
-                round_trip_before, bench::core_round_trip_ns());
+    const double round_trip_after = bench::core_round_trip_ns();
+    if (std::isnan(round_trip_before) || std::isnan(round_trip_after))
+        std::printf("core-to-core round trip: n/a (needs two threads on two processors)\n");
+    else
+        std::printf("core-to-core round trip: %.0f ns before, %.0f ns after (~150: one core "
+                    "complex, ~450: across; see bench/core_latency.hpp)\n",
+                    round_trip_before, round_trip_after);
     return 0;
 }

@@ -8,6 +8,7 @@ import argparse
 import csv
 import datetime
 import json
+import math
 import os
 import re
 import shutil
@@ -418,11 +419,13 @@ def core_round_trip(args):
     exe = os.path.join(os.path.dirname(args.dem), "bench_throughput")
     if not os.access(exe, os.X_OK):
         return None
-    out = subprocess.run([exe, "--round-trip"], stdout=subprocess.PIPE, text=True)
     try:
-        return float(out.stdout.strip())
-    except ValueError:
+        out = subprocess.run([exe, "--round-trip"], stdout=subprocess.PIPE, text=True,
+                             timeout=60)
+        value = float(out.stdout.strip())
+    except (ValueError, subprocess.TimeoutExpired):
         return None
+    return None if math.isnan(value) else value
 
 
 def available(code, args):

@@ -53,16 +53,36 @@ TEST(SpatialOrder, IsXSlabsOfCellsThenYThenZ) {
 
 TEST(SpatialOrder, PermuteMovesEveryArrayTogether) {
     Particles p = paper_shaped_gas(500, 20, 8, 5);
+    // Every per-particle array gets values of its own, so a missed one cannot go unseen.
+    for (Index i = 0; i < p.size(); ++i) {
+        p.v.col(i) = Vec3(i, 2.0 * i, 3.0 * i);
+        p.w.col(i) = Vec3(-1.0 * i, -2.0 * i, -3.0 * i);
+        p.f.col(i) = Vec3(i + 0.5, i + 0.25, i + 0.125);
+        p.torque.col(i) = Vec3(i - 0.5, i - 0.25, i - 0.125);
+        p.inv_mass[i] = 1.0 / (1.0 + i);
+        p.inv_inertia[i] = 2.0 / (1.0 + i);
+        p.group[i] = Group{static_cast<Kind>(i % kind_count), static_cast<Block>(i % 3)};
+    }
     const Particles before = p;
     const std::vector<Index> order = spatial_order(p, Box{true, 20}, 1.1);
     permute(p, order);
+    Index moved = 0;
     for (Index k = 0; k < p.size(); ++k) {
         const Index from = order[k];
+        moved += from != k;
         EXPECT_EQ(p.id[k], before.id[from]);
         EXPECT_EQ(p.x.col(k), before.x.col(from));
+        EXPECT_EQ(p.v.col(k), before.v.col(from));
+        EXPECT_EQ(p.w.col(k), before.w.col(from));
+        EXPECT_EQ(p.f.col(k), before.f.col(from));
+        EXPECT_EQ(p.torque.col(k), before.torque.col(from));
         EXPECT_EQ(p.radius[k], before.radius[from]);
         EXPECT_EQ(p.mass[k], before.mass[from]);
+        EXPECT_EQ(p.inv_mass[k], before.inv_mass[from]);
+        EXPECT_EQ(p.inv_inertia[k], before.inv_inertia[from]);
+        EXPECT_TRUE(p.group[k] == before.group[from]);
     }
+    EXPECT_GT(moved, p.size() / 2);  // a random gas is far from sorted: the test moves things
 }
 
 TEST(SpatialOrder, TwoContiguousHalvesShareFewPairs) {
