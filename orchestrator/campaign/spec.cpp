@@ -73,7 +73,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     const json c = doc.value("consolidation", json::object());
     if (r.object(c, "/consolidation",
                  {"servo_gain", "max_speed", "damping", "max_time", "tolerance", "kinetic_energy",
-                  "hold", "materials"})) {
+                  "hold", "at_limit", "materials"})) {
         auto& x = s.consolidation;
         x.servo_gain = r.number(c, "/consolidation", "servo_gain", x.servo_gain, positive());
         x.max_speed = r.number(c, "/consolidation", "max_speed", x.max_speed, positive("L0/t0"));
@@ -83,6 +83,8 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
         x.kinetic_energy =
             r.number(c, "/consolidation", "kinetic_energy", x.kinetic_energy, positive());
         x.hold = r.number(c, "/consolidation", "hold", x.hold, non_negative("t0"));
+        x.at_limit =
+            r.string(c, "/consolidation", "at_limit", x.at_limit, {"fail", "accept_stress"});
         if (c.contains("materials")) x.materials = c.at("materials");
     }
     const json sh = doc.value("shear", json::object());

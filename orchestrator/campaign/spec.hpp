@@ -12,9 +12,10 @@ namespace gouge::campaign {
 
 struct Consolidation {
     double servo_gain = 1e-6, max_speed = 2.0, damping = 100.0;
-    double max_time = 20.0;  // t0; not settling by then fails the run
+    double max_time = 20.0;  // t0; not settling by then fails the run (unless at_limit)
     double tolerance = 0.01, kinetic_energy = 1e-7, hold = 0.05;
-    nlohmann::json materials;  // optional override during consolidation (null: the scene's)
+    std::string at_limit = "fail";  // or "accept_stress": see gouge::SettleRule
+    nlohmann::json materials;       // optional override during consolidation (null: the scene's)
 };
 
 struct Shear {

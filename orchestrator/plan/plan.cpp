@@ -94,6 +94,9 @@ json consolidation_scene(const campaign::Spec& spec, double p) {
                      {"tolerance", spec.consolidation.tolerance},
                      {"kinetic_energy", spec.consolidation.kinetic_energy},
                      {"hold", spec.consolidation.hold}};
+    // Only when set: the default leaves the run's parameters, and so its id, as they were.
+    if (spec.consolidation.at_limit != "fail")
+        run["settle"]["at_limit"] = spec.consolidation.at_limit;
     json& obs = scene["observe"];
     obs["stress_set"] = "driver_outer";
     obs["bottom_set"] = "substrate_outer";

@@ -102,14 +102,25 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     summary.particle_steps_per_second =
         static_cast<double>(summary.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
     if (req.settle && !summary.settled) {
-        std::ostringstream msg;
-        msg << req.label << ": did not settle within " << req.steps << " steps (t = " << sim.time()
-            << "): normal stress " << sim.series.column("normal_stress").back() << " (target "
-            << req.settle->stress << " +- " << 100 * req.settle->tolerance
-            << "%), kinetic energy per gouge particle "
-            << sim.series.column("kinetic_energy").back() / std::max<size_t>(gouge_count, 1)
-            << " (below " << req.settle->kinetic_energy << " wanted)";
-        throw NumericalError(msg.str());
+        const SettleRule& rule = *req.settle;
+        const double sigma = sim.series.column("normal_stress").back();
+        const double ke = sim.series.column("kinetic_energy").back() /
+                          static_cast<double>(std::max<size_t>(gouge_count, 1));
+        std::ostringstream state;
+        state << "normal stress " << sigma << " (target " << rule.stress << " +- "
+              << 100 * rule.tolerance << "%), kinetic energy per gouge particle " << ke
+              << " (below " << rule.kinetic_energy << " wanted)";
+        const bool stress_ok = std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress;
+        if (!(rule.accept_stress_at_limit && stress_ok)) {
+            std::ostringstream msg;
+            msg << req.label << ": did not settle within " << req.steps
+                << " steps (t = " << sim.time() << "): " << state.str();
+            throw NumericalError(msg.str());
+        }
+        summary.accepted_at_limit = true;
+        std::cerr << "[warn] " << req.label << ": not settled at the step cap (t = " << sim.time()
+                  << "), accepted on the stress alone (at_limit: accept_stress): " << state.str()
+                  << "\n";
     }
     if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
     return summary;

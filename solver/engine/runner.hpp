@@ -18,11 +18,15 @@ namespace gouge {
 
 // Ends a run early once the normal stress on a set has been within `tolerance` of `stress` and the
 // kinetic energy per free particle below `kinetic_energy` for `hold` t0 (consolidation).
+// At the step cap an unsettled run fails, unless accept_stress_at_limit: then a run whose normal
+// stress is within tolerance at the cap ends normally, with a warning naming the kinetic energy
+// (a frictionless layer at low load can creep under its servos for longer than any cap).
 struct SettleRule {
     double stress = 0.0;           // target normal stress (model units)
     double tolerance = 0.01;       // relative
     double kinetic_energy = 1e-7;  // per gouge particle, M0 L0^2 / t0^2
     double hold = 0.05;            // t0
+    bool accept_stress_at_limit = false;
 };
 
 struct RunRequest {
@@ -41,6 +45,7 @@ struct RunRequest {
 struct RunSummary {
     std::int64_t steps = 0;
     bool settled = false;
+    bool accepted_at_limit = false;  // not settled; the stress alone was accepted at the cap
     double seconds = 0.0;
     double particle_steps_per_second = 0.0;
     std::vector<std::string> checkpoints;

@@ -211,13 +211,16 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         if (run.contains("settle")) {
             const json& st = run.at("settle");
             const std::string sp = "/run/settle";
-            if (r.object(st, sp, {"stress", "tolerance", "kinetic_energy", "hold"})) {
+            if (r.object(st, sp, {"stress", "tolerance", "kinetic_energy", "hold", "at_limit"})) {
                 SettleRule rule;
                 rule.stress = r.number(st, sp, "stress", std::nullopt, positive("M0/(L0 t0^2)"));
                 rule.tolerance = r.number(st, sp, "tolerance", 0.01, in_range(1e-6, 0.5));
                 rule.kinetic_energy = r.number(st, sp, "kinetic_energy", 1e-7,
                                                positive("M0 L0^2/t0^2 per gouge particle"));
                 rule.hold = r.number(st, sp, "hold", 0.05, non_negative("t0"));
+                rule.accept_stress_at_limit =
+                    r.string(st, sp, "at_limit", "fail", {"fail", "accept_stress"}) ==
+                    "accept_stress";
                 out.settle = rule;
             }
         }

@@ -149,6 +149,42 @@ TEST_F(DemCli, BadValuesAreAllReportedWithTheirExpectation) {
     EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
 
+// The settle rule's step cap. The smoke scene reaches its 40 MPa within 0.1 % by t = 2.0; with an
+// energy threshold no run meets, only the stress can be accepted at the cap.
+TEST_F(DemCli, UnsettledAtTheCapFailsUnlessTheStressAloneIsAccepted) {
+    json s = json::parse(read_text(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json"));
+    s["run"]["settle"]["kinetic_energy"] = 1e-30;
+    const std::string out = (dir / "c.h5").string();
+    auto run = [&](std::int64_t steps) {
+        s["run"]["steps"] = steps;
+        return run_command(dem + " run " + scene_file(s) + " --out " + out + " --threads 2");
+    };
+    // Default (fail): exit 1, the state named, no file.
+    CommandResult r = run(2000);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("did not settle within 2000 steps"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+    // accept_stress, but the cap comes before the stress: still a failure.
+    s["run"]["settle"]["at_limit"] = "accept_stress";
+    r = run(2000);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+    // accept_stress with the stress reached (t = 2.1): a warning, and the run file.
+    r = run(140000);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("[warn]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("accepted on the stress alone"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(out));
+    // Anything else is bad input.
+    s["run"]["settle"]["at_limit"] = "ignore";
+    r = run(2000);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("/run/settle/at_limit = \"ignore\": must be one of \"fail\", "
+                         "\"accept_stress\""),
+              std::string::npos)
+        << r.out;
+}
+
 TEST_F(DemCli, MissingMaterialAndMissingParticleFileAreBadInput) {
     json s = small_scene();
     s["materials"] = json::array();

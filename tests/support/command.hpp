@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,6 +38,11 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
     std::ofstream(p) << text;
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace gouge::test
