@@ -66,19 +66,27 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     std::int64_t settled_since = -1;
     size_t gouge_count = 0;
     for (const Group& g : sim.p.group) gouge_count += g.kind == Kind::gouge ? 1 : 0;
-    auto settled = [&]() {
+    // The last sample against the rule: normal stress, kinetic energy per gouge particle.
+    struct SettleState {
+        double sigma, ke;
+        bool stress_ok, energy_ok;
+    };
+    auto settle_state = [&]() {
         const SettleRule& rule = *req.settle;
         const double sigma = sim.series.column("normal_stress").back();
         const double ke = sim.series.column("kinetic_energy").back() /
                           static_cast<double>(std::max<size_t>(gouge_count, 1));
-        const bool ok = std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress &&
-                        ke <= rule.kinetic_energy;
-        if (!ok) {
+        return SettleState{sigma, ke, std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress,
+                           ke <= rule.kinetic_energy};
+    };
+    auto settled = [&]() {
+        const SettleState st = settle_state();
+        if (!st.stress_ok || !st.energy_ok) {
             settled_since = -1;
             return false;
         }
         if (settled_since < 0) settled_since = sim.step;
-        return static_cast<double>(sim.step - settled_since) * sim.dt >= rule.hold;
+        return static_cast<double>(sim.step - settled_since) * sim.dt >= req.settle->hold;
     };
 
     for (std::int64_t stop : stops) {
@@ -103,21 +111,17 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
         static_cast<double>(summary.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
     if (req.settle && !summary.settled) {
         const SettleRule& rule = *req.settle;
-        const double sigma = sim.series.column("normal_stress").back();
-        const double ke = sim.series.column("kinetic_energy").back() /
-                          static_cast<double>(std::max<size_t>(gouge_count, 1));
+        const SettleState st = settle_state();
         std::ostringstream state;
-        state << "normal stress " << sigma << " (target " << rule.stress << " +- "
-              << 100 * rule.tolerance << "%), kinetic energy per gouge particle " << ke
+        state << "normal stress " << st.sigma << " (target " << rule.stress << " +- "
+              << 100 * rule.tolerance << "%), kinetic energy per gouge particle " << st.ke
               << " (below " << rule.kinetic_energy << " wanted)";
-        const bool stress_ok = std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress;
-        if (!(rule.accept_stress_at_limit && stress_ok)) {
+        if (!(rule.accept_stress_at_limit && st.stress_ok)) {
             std::ostringstream msg;
             msg << req.label << ": did not settle within " << req.steps
                 << " steps (t = " << sim.time() << "): " << state.str();
             throw NumericalError(msg.str());
         }
-        summary.accepted_at_limit = true;
         std::cerr << "[warn] " << req.label << ": not settled at the step cap (t = " << sim.time()
                   << "), accepted on the stress alone (at_limit: accept_stress): " << state.str()
                   << "\n";

@@ -45,7 +45,6 @@ struct RunRequest {
 struct RunSummary {
     std::int64_t steps = 0;
     bool settled = false;
-    bool accepted_at_limit = false;  // not settled; the stress alone was accepted at the cap
     double seconds = 0.0;
     double particle_steps_per_second = 0.0;
     std::vector<std::string> checkpoints;
