@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 #include "io/material_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -56,11 +57,51 @@ void read_motion(JsonReader& r, const json& set, const std::string& path, int ax
     }
 }
 
+namespace {
+
+// The "nudge" of a patch: which particle (array index) moves by how much; -1 when there is none.
+struct Nudge {
+    Index particle = -1;
+    Vec3 dx = Vec3::Zero();
+};
+
+Nudge read_nudge(JsonReader& r, const Simulation& sim, const json& patch) {
+    Nudge n;
+    if (!patch.contains("nudge")) return n;
+    const json& o = patch.at("nudge");
+    if (!r.object(o, "/nudge", {"particle", "dx", "dy", "dz"})) return n;
+    const json who = o.value("particle", json());
+    if (who == "first_gouge") {
+        for (Index i = 0; i < sim.p.size(); ++i)
+            if (sim.p.group[i].kind == Kind::gouge && sim.p.inv_mass[i] > 0 &&
+                (n.particle < 0 || sim.p.id[i] < sim.p.id[n.particle]))
+                n.particle = i;
+        if (n.particle < 0) r.error("/nudge/particle", who, "the run has no free gouge particle");
+    } else if (who.is_number_integer()) {
+        const auto it = std::find(sim.p.id.begin(), sim.p.id.end(), who.get<Id>());
+        if (it == sim.p.id.end() || sim.p.inv_mass[it - sim.p.id.begin()] == 0)
+            r.error("/nudge/particle", who, "must be the id of a free (not prescribed) particle");
+        else
+            n.particle = static_cast<Index>(it - sim.p.id.begin());
+    } else {
+        r.error("/nudge/particle", who, "must be a particle id or \"first_gouge\"");
+    }
+    const char* keys[3] = {"dx", "dy", "dz"};
+    for (int a = 0; a < 3; ++a)
+        n.dx[a] = r.number(o, "/nudge", keys[a], 0.0, in_range(-1e-3, 1e-3, "L0"));
+    if (n.dx.isZero(0.0)) r.error("/nudge", o, "must move the particle (dx, dy or dz != 0)");
+    return n;
+}
+
+}  // namespace
+
 void apply_drive_patch(Simulation& sim, const json& patch, const std::string& origin) {
     JsonReader r(origin);
-    if (!r.object(patch, "",
-                  {"boundary_sets", "dense_windows", "damping", "materials", "description"}))
+    if (!r.object(
+            patch, "",
+            {"boundary_sets", "dense_windows", "damping", "materials", "nudge", "description"}))
         r.finish();
+    const Nudge nudge = read_nudge(r, sim, patch);
     ForceField ff = sim.ff;
     if (patch.contains("materials")) read_materials(r, patch.at("materials"), "/materials", ff);
     const double damping = r.number(patch, "", "damping", sim.ff.damping, non_negative("1/t0"));
@@ -98,6 +139,7 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         sim.sets[index].x0 = x0;
     }
     for (const auto& w : windows) sim.dense_windows.push_back(w);
+    if (nudge.particle >= 0) sim.p.x.col(nudge.particle) += nudge.dx;
     sim.ff = ff;
     sim.ff.damping = damping;
 }

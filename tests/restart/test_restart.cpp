@@ -1,5 +1,7 @@
 // Bit-exact restarts and forks: 2N steps straight == N steps, checkpoint, restart, N steps.
 
+#include "core/errors.hpp"
+#include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
 #include "support/systems.hpp"
 
@@ -80,13 +82,20 @@ INSTANTIATE_TEST_SUITE_P(IntegratorsAndThreads, Restart,
                                            Case{Integrator::velocity_verlet, 1, 2},
                                            Case{Integrator::velocity_verlet, 2, 2}));
 
-TEST(Fork, AmplitudeZeroReproducesTheParentBitForBit) {
+// The parent of a fork: a sheared packing checkpointed to `path` after 300 steps, then advanced
+// `after` more.
+Simulation parent_of_fork(const std::string& path, int after) {
     Simulation parent = sheared_packing();
     parent.prepare();
     parent.advance(300);
-    const std::string path = temp_file("fork.h5");
     write_run_file(path, parent, nlohmann::json::object(), current_provenance({}));
-    parent.advance(500);
+    parent.advance(after);
+    return parent;
+}
+
+TEST(Fork, AmplitudeZeroReproducesTheParentBitForBit) {
+    const std::string path = temp_file("fork.h5");
+    Simulation parent = parent_of_fork(path, 500);
 
     RestoredRun fork = read_run_file(path);
     Vibration v;
@@ -98,11 +107,8 @@ TEST(Fork, AmplitudeZeroReproducesTheParentBitForBit) {
 }
 
 TEST(Fork, NonzeroAmplitudeStartsFromTheParentAndAppliesTheDrive) {
-    Simulation parent = sheared_packing();
-    parent.prepare();
-    parent.advance(300);
     const std::string path = temp_file("fork2.h5");
-    write_run_file(path, parent, nlohmann::json::object(), current_provenance({}));
+    Simulation parent = parent_of_fork(path, 0);
 
     RestoredRun fork = read_run_file(path);
     EXPECT_TRUE(bitwise_equal(fork.sim.p.x, parent.p.x));
@@ -124,6 +130,54 @@ TEST(Fork, NonzeroAmplitudeStartsFromTheParentAndAppliesTheDrive) {
         peak = std::max(peak, std::abs(u));
     }
     EXPECT_GT(peak, 1e-4);
+}
+
+// The campaign's twins: a drive patch with amplitude 0 leaves the fork bit for bit on its parent's
+// path; the same patch with a nudge of 1e-12 L0 starts a different run (that stays close at first).
+TEST(Fork, AZeroAmplitudePatchEqualsTheParentAndANudgedOneIsATwin) {
+    omp_set_num_threads(
+        1);  // the bits do not depend on it (Restart.*), the time does on a busy host
+    const std::string path = temp_file("twin.h5");
+    Simulation parent = parent_of_fork(path, 400);
+
+    nlohmann::json patch = {
+        {"boundary_sets",
+         {{{"name", "bottom"}, {"y", {{"vibration", {{"amplitude", 0.0}, {"t_prime", 0.05}}}}}}}}};
+    RestoredRun control = read_run_file(path);
+    apply_drive_patch(control.sim, patch, "patch");
+    control.sim.advance(400);
+    expect_same_run(parent, control.sim);
+
+    patch["nudge"] = {{"particle", "first_gouge"}, {"dx", 1e-12}};
+    RestoredRun twin = read_run_file(path);
+    const Mat3X before = twin.sim.p.x;
+    apply_drive_patch(twin.sim, patch, "patch");
+    const Mat3X moved = twin.sim.p.x - before;
+    EXPECT_NEAR(moved.cwiseAbs().sum(), 1e-12, 1e-14);  // one particle, in X only
+    Index nudged = 0;
+    moved.row(0).cwiseAbs().maxCoeff(&nudged);
+    EXPECT_EQ(twin.sim.p.group[nudged].kind, Kind::gouge);
+    twin.sim.advance(400);
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_FALSE(bitwise_equal(parent.p.x, twin.sim.p.x));
+    EXPECT_LT((parent.p.x - twin.sim.p.x).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Fork, ANudgeOfAPrescribedOrMissingParticleIsRefused) {
+    Simulation sim = sheared_packing();
+    sim.prepare();
+    const Id prescribed = sim.p.id[sim.sets[1].members.front()];
+    for (const nlohmann::json& nudge : {nlohmann::json{{"particle", prescribed}, {"dx", 1e-12}},
+                                        nlohmann::json{{"particle", 1 << 30}, {"dx", 1e-12}},
+                                        nlohmann::json{{"particle", "first_gouge"}}}) {
+        try {
+            apply_drive_patch(sim, {{"nudge", nudge}}, "patch.json");
+            ADD_FAILURE() << nudge.dump();
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("patch.json: /nudge"), std::string::npos)
+                << e.what();
+        }
+    }
 }
 
 }  // namespace
