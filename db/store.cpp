@@ -25,6 +25,9 @@ Value opt(const std::optional<int>& v) {
 Value opt(const std::optional<std::string>& v) {
     return v ? Value(*v) : Value(nullptr);
 }
+Value finite(double v) {  // NULL for "not measured"
+    return std::isfinite(v) ? Value(v) : Value(nullptr);
+}
 
 Table collect(Statement& s) {
     Table t;
@@ -88,11 +91,11 @@ std::optional<std::string> Store::campaign_hash() {
 
 void Store::add_run(int campaign_id, const RunRow& r) {
     Statement s(c_, "INSERT OR IGNORE INTO runs (id, campaign_id, kind, pressure_mpa, "
-                    "vibration_index, t_prime, amplitude, parent, params_json) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                    "vibration_index, t_prime, amplitude, parent, params_json, twin) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind_all({r.id, static_cast<std::int64_t>(campaign_id), r.kind, r.pressure_mpa,
                 opt(r.vibration_index), opt(r.t_prime), opt(r.amplitude), opt(r.parent),
-                r.params_json})
+                r.params_json, opt(r.twin)})
         .run();
 }
 
@@ -116,11 +119,12 @@ RunRow read_run(Statement& s) {
     r.steps = s.integer(14);
     r.particles = s.integer(15);
     r.params_json = s.text(16);
+    if (!s.is_null(17)) r.twin = static_cast<int>(s.integer(17));
     return r;
 }
 const char* run_columns =
     "SELECT id, kind, pressure_mpa, vibration_index, t_prime, amplitude, parent, state, attempts, "
-    "error, output, checkpoint, progress, seconds, steps, particles, params_json FROM runs ";
+    "error, output, checkpoint, progress, seconds, steps, particles, params_json, twin FROM runs ";
 }  // namespace
 
 std::vector<RunRow> Store::runs() {
@@ -160,11 +164,16 @@ void Store::mark_done(const std::string& id, const std::string& output, double s
     if (m) {
         Statement s(c_, "INSERT OR REPLACE INTO measures (run_id, window_begin, window_end, "
                         "mu_start, friction_drop, friction_drop_start, stress_drop, "
-                        "energy_release, energy_integral, rs_peak, rs_final, rs_ref_peak) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                        "energy_release, energy_integral, rs_peak, rs_final, rs_ref_peak, "
+                        "extension_end, friction_drop_cycle, friction_deficit, "
+                        "energy_release_after, rs_excess_peak, rs_excess_end) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
         s.bind_all({id, m->window_begin, m->window_end, m->mu_start, m->friction_drop,
                     m->friction_drop_start, m->stress_drop, m->energy_release, m->energy_integral,
-                    m->rs_peak, m->rs_final, m->rs_ref_peak})
+                    m->rs_peak, m->rs_final, m->rs_ref_peak, finite(m->extension_end),
+                    finite(m->friction_drop_cycle), finite(m->friction_deficit),
+                    finite(m->energy_release_after), finite(m->rs_excess_peak),
+                    finite(m->rs_excess_end)})
             .run();
     }
     Statement s(c_, "UPDATE runs SET state = 'done', output = ?, seconds = ?, steps = ?, "
@@ -202,26 +211,46 @@ std::optional<ForkPoint> Store::fork_point(const std::string& reference_id, int 
 Table query_friction_drops(Connection& c, std::optional<double> pressure) {
     Statement s(c, "SELECT r.pressure_mpa, r.vibration_index, r.t_prime, f.shear_stress, f.mu, "
                    "r.amplitude, m.friction_drop, m.friction_drop_start, m.stress_drop, "
-                   "m.energy_release, m.rs_peak "
+                   "m.energy_release, m.rs_peak, r.twin, m.friction_drop_cycle, "
+                   "m.friction_deficit, m.energy_release_after, m.rs_excess_peak, "
+                   "m.rs_excess_end "
                    "FROM runs r JOIN measures m ON m.run_id = r.id "
                    "JOIN runs ref ON ref.kind = 'reference' AND ref.pressure_mpa = r.pressure_mpa "
                    "AND ref.campaign_id = r.campaign_id "
                    "LEFT JOIN fork_points f ON f.reference_id = ref.id "
                    "AND f.vibration_index = r.vibration_index "
                    "WHERE r.kind = 'perturbed' AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
-                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude");
+                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude, r.twin");
     s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
     return collect(s);
 }
 
-Table query_energies(Connection& c, std::optional<double> pressure) {
-    Statement s(c, "SELECT r.pressure_mpa, r.vibration_index, r.t_prime, r.amplitude, "
-                   "m.energy_release, m.energy_integral, m.stress_drop, m.rs_peak, m.rs_final "
-                   "FROM runs r JOIN measures m ON m.run_id = r.id WHERE r.kind = 'perturbed' "
-                   "AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
-                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude");
+namespace {
+// Columns of the perturbed runs (r) and their measures (m), by pressure, time, amplitude, twin.
+Table perturbed_measures(Connection& c, const std::string& columns,
+                         std::optional<double> pressure) {
+    Statement s(c, "SELECT " + columns +
+                       " FROM runs r JOIN measures m ON m.run_id = r.id WHERE r.kind = 'perturbed' "
+                       "AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+                       "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude, r.twin");
     s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
     return collect(s);
+}
+}  // namespace
+
+Table query_energies(Connection& c, std::optional<double> pressure) {
+    return perturbed_measures(c,
+                              "r.pressure_mpa, r.vibration_index, r.t_prime, r.amplitude, "
+                              "m.energy_release, m.energy_integral, m.stress_drop, m.rs_peak, "
+                              "m.rs_final",
+                              pressure);
+}
+
+Table query_weakening(Connection& c, std::optional<double> pressure) {
+    return perturbed_measures(c,
+                              "r.pressure_mpa, r.vibration_index, r.t_prime, r.amplitude, r.twin, "
+                              "m.friction_deficit, m.energy_release",
+                              pressure);
 }
 
 Table query_runs(Connection& c) {

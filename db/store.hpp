@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ struct RunRow {
     std::optional<int> vibration_index;
     std::optional<double> t_prime, amplitude;
     std::optional<std::string> parent;
+    std::optional<int> twin;  // perturbed, amplitude 0: the k-th twin of the control (1..)
     std::string state = "pending";
     int attempts = 0;
     std::string error, output, checkpoint;
@@ -31,6 +33,13 @@ struct Measures {
     double friction_drop = 0, friction_drop_start = 0, stress_drop = 0;
     double energy_release = 0, energy_integral = 0;
     double rs_peak = 0, rs_final = 0, rs_ref_peak = 0;
+    // Measures of weakening (schema 2; db/README.md): NaN is stored as NULL.
+    double extension_end = NAN;         // the run's end: W's end + the extension
+    double friction_drop_cycle = NAN;   // max over W of the 3-period mean of mu_ref - mu_pert
+    double friction_deficit = NAN;      // mean of mu_ref - mu_pert over the extension
+    double energy_release_after = NAN;  // the paper's E summed over the extension
+    double rs_excess_peak = NAN;        // max over W + extension of R_s,pert - R_s,ref
+    double rs_excess_end = NAN;         // mean of R_s,pert - R_s,ref over the extension
 };
 
 struct ForkPoint {
@@ -80,6 +89,9 @@ struct Table {
 
 Table query_friction_drops(Connection& c, std::optional<double> pressure);
 Table query_energies(Connection& c, std::optional<double> pressure);
+// Per perturbed run: pressure_mpa, vibration_index, t_prime, amplitude, twin, friction_deficit,
+// energy_release (what the thresholds of orchestrator/measure/thresholds read).
+Table query_weakening(Connection& c, std::optional<double> pressure);
 Table query_runs(Connection& c);
 Table query_sql(Connection& c, const std::string& sql);
 
