@@ -4,6 +4,8 @@ add_library(gouge_orchestrator STATIC
     plan/plan.cpp
     plan/pick_times.cpp
     measure/measures.cpp
+    measure/weakening.cpp
+    measure/thresholds.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp

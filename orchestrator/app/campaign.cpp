@@ -3,12 +3,14 @@
 
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
+#include "db/migrations.hpp"
 #include "db/store.hpp"
 #include "farm/farm.hpp"
 #include "farm/mpi_farm.hpp"
 #include "farm/scheduler.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
+#include "measure/thresholds.hpp"
 #include "plan/plan.hpp"
 
 #include <CLI/CLI.hpp>
@@ -150,6 +152,16 @@ int do_status(const std::string& dir) {
 
 int do_query(const std::string& dir, const std::string& what, std::optional<double> pressure,
              const std::string& format, const std::string& sql) {
+    {
+        // A folder written by an older gouge gets the new (empty) columns first: a few ALTER
+        // TABLEs, the one write a query makes.
+        db::Store probe(db_of(dir), true);
+        if (probe.schema_version() < static_cast<int>(db::migrations().size())) {
+            db::Store migrated(db_of(dir));
+            std::cerr << "[info] " << db_of(dir) << ": migrated to schema version "
+                      << migrated.schema_version() << "\n";
+        }
+    }
     db::Connection c(db_of(dir), true);
     db::Table t;
     if (!sql.empty())
@@ -158,11 +170,14 @@ int do_query(const std::string& dir, const std::string& what, std::optional<doub
         t = db::query_friction_drops(c, pressure);
     else if (what == "energies")
         t = db::query_energies(c, pressure);
+    else if (what == "thresholds")
+        t = measure::threshold_table(
+            measure::thresholds(measure::weakening_rows(db::query_weakening(c, pressure))));
     else if (what == "runs")
         t = db::query_runs(c);
     else
         throw ConfigError("campaign query: unknown table '" + what +
-                          "' (expected friction-drops, energies, runs, or --sql)");
+                          "' (expected friction-drops, energies, thresholds, runs, or --sql)");
     std::cout << db::format_table(t, format);
     return 0;
 }
@@ -209,7 +224,7 @@ int main(int argc, char** argv) {
     status->add_option("dir", dir, "campaign folder")->required();
     auto* query = app.add_subcommand("query", "tables from the results database");
     query->add_option("dir", dir, "campaign folder")->required();
-    query->add_option("table", what, "friction-drops (default), energies, runs");
+    query->add_option("table", what, "friction-drops (default), energies, thresholds, runs");
     query->add_option("--pressure", pressure, "only this confining pressure (MPa)");
     query->add_option("--format", format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));

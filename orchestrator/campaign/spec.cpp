@@ -23,7 +23,8 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     s.file = origin;
     if (!r.object(doc, "",
                   {"name", "description", "scene", "pressures_MPa", "consolidation", "shear",
-                   "vibration", "amplitudes", "vibration_times", "threads_per_run"}))
+                   "vibration", "amplitudes", "vibration_times", "twins", "twin_nudge", "extension",
+                   "threads_per_run"}))
         r.finish();
     s.name = r.string(doc, "", "name", std::nullopt);
     if (!s.name.empty() && s.name.find_first_of("/\\ ") != std::string::npos)
@@ -189,6 +190,10 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
                             " MPa must lie in [fork_lead, shear duration - 0.1] = [" +
                             std::to_string(s.vibration.fork_lead) + ", " +
                             std::to_string(s.shear.duration - 0.1) + "]");
+    s.twins = static_cast<int>(r.integer(doc, "", "twins", 0, 0));
+    if (s.twins > 10) r.error("/twins", doc.at("twins"), "must be an integer in [0, 10]");
+    s.twin_nudge = r.number(doc, "", "twin_nudge", s.twin_nudge, in_range(1e-15, 1e-6, "L0"));
+    s.extension = r.number(doc, "", "extension", s.extension, non_negative("t0"));
     s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));
     r.finish();
 

@@ -48,8 +48,13 @@ struct Spec {
     VibrationSpec vibration;
     std::vector<double> amplitudes;  // L0; 0 (the control) is always added
     std::vector<TimesRule> times;    // one per pressure
-    int threads_per_run = 0;         // 0: cores / jobs
-    nlohmann::json canonical;        // the whole spec, canonical, for hashing
+    // Twins: per vibration time, this many amplitude-0 forks with the first gouge particle moved by
+    // k * twin_nudge in X (k = 1..twins): their spread against the control is the chaos floor.
+    int twins = 0;
+    double twin_nudge = 1e-12;  // L0
+    double extension = 0.1;     // t0 every perturbed run continues past the window W
+    int threads_per_run = 0;    // 0: cores / jobs
+    nlohmann::json canonical;   // the whole spec, canonical, for hashing
 };
 
 Spec read_spec(const std::string& path);

@@ -26,6 +26,12 @@ struct PressureState {
     std::vector<double> t_prime;  // absolute, once known
 };
 
+// The amplitude-0 run without a nudge: bit for bit the reference, and what the others are
+// measured against.
+bool is_control(const db::RunRow& r) {
+    return r.amplitude && *r.amplitude == 0.0 && !r.twin;
+}
+
 double provenance_time(const db::RunRow& r, db::Store& store) {
     db::Statement s(store.connection(), "SELECT provenance_json FROM runs WHERE id = ?");
     s.bind(1, r.id);
@@ -182,20 +188,21 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                 const db::RunRow* control = nullptr;
                 for (const auto& [id, r] : rows)
                     if (r.kind == "perturbed" && r.parent == ps.reference &&
-                        r.vibration_index == i && r.amplitude && *r.amplitude == 0.0)
+                        r.vibration_index == i && is_control(r))
                         control = &r;
                 for (const auto& [id, r] : rows) {
                     if (static_cast<int>(in_flight.size()) >= farm.slots()) return;
                     if (r.kind != "perturbed" || r.parent != ps.reference || r.vibration_index != i)
                         continue;
                     if (r.state != "pending" || in_flight.count(id)) continue;
-                    const bool is_control = *r.amplitude == 0.0;
-                    if (!is_control && (!control || control->state != "done")) continue;
+                    // Every other run is measured against the control: it goes first.
+                    if (!is_control(r) && (!control || control->state != "done")) continue;
                     submit({{"kind", "perturbed"},
                             {"run", id},
                             {"pressure", ps.p},
                             {"start", layout.absolute(f->checkpoint)},
                             {"amplitude", *r.amplitude},
+                            {"twin", r.twin.value_or(0)},
                             {"t_prime", ps.t_prime[i]},
                             {"index", i},
                             {"out", layout.run_file(id)}},
@@ -255,14 +262,15 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
             const double t_prime = e.at("t_prime");
             const Series pert = read_series(e.at("out"));
             Series control = pert;
-            if (*row.amplitude != 0.0) {
+            if (!is_control(row)) {
                 for (const auto& [id, r] : rows)
                     if (r.kind == "perturbed" && r.parent == row.parent &&
-                        r.vibration_index == row.vibration_index && *r.amplitude == 0.0)
+                        r.vibration_index == row.vibration_index && is_control(r))
                         control = read_series(layout.absolute(r.output));
             }
             m = measure::compare(pert, control, plan::window_begin(spec, t_prime),
-                                 plan::window_end(spec, t_prime), row.pressure_mpa * 150.0);
+                                 plan::window_end(spec, t_prime), row.pressure_mpa * 150.0,
+                                 plan::run_end(spec, t_prime), 1.0 / spec.vibration.frequency);
         }
         json prov = e.value("provenance", json::object());
         prov["time_end"] = e.value("time_end", NAN);
@@ -321,8 +329,7 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
             for (const auto& q : pressures)
                 if (q.reference == r.parent) ps = &q;
             const double t0 = ps ? provenance_time(rows.at(ps->consolidate), store) : 0;
-            out.naive_particle_steps +=
-                (plan::window_end(spec, *r.t_prime) - t0) / dt * r.particles;
+            out.naive_particle_steps += (plan::run_end(spec, *r.t_prime) - t0) / dt * r.particles;
         }
     }
     // Fork catch-up from the nearest reference checkpoint.

@@ -1,6 +1,7 @@
 #include "measure/measures.hpp"
 
 #include "core/errors.hpp"
+#include "measure/weakening.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,8 @@
 
 namespace gouge::measure {
 
-db::Measures compare(const Series& pert, const Series& ref, double wb, double we, double sigma_n) {
+db::Measures compare(const Series& pert, const Series& ref, double wb, double we, double sigma_n,
+                     double xe, double period) {
     const auto& tp = pert.column("time");
     const auto& sp = pert.column("step");
     const auto& sr = ref.column("step");
@@ -30,12 +32,34 @@ db::Measures compare(const Series& pert, const Series& ref, double wb, double we
     size_t paired = 0;
     double prev_t = NAN, prev_drive = NAN;
     m.rs_peak = m.rs_ref_peak = 0;
+    std::vector<double> t_all, dmu, t_rs, drs;  // paired samples over W and the extension
+    double energy_after = 0;
     for (size_t k = 0; k < tp.size(); ++k) {
         const double t = tp[k];
-        if (t < wb - 1e-12 || t > we + 1e-12) continue;
+        if (t < wb - 1e-12 || t > std::max(we, xe) + 1e-12) continue;
         const auto it = ref_at.find(sp[k]);
         if (it == ref_at.end()) continue;
         const size_t j = it->second;
+        t_all.push_back(t);
+        dmu.push_back(mu_r[j] - mu_p[k]);
+        if (std::isfinite(rs_p[k]) && std::isfinite(rs_r[j])) {
+            t_rs.push_back(t);
+            drs.push_back(rs_p[k] - rs_r[j]);
+        }
+        double de = 0, di = 0;  // this sample's terms of E and of the integral of K_pert - K_ref
+        if (std::isfinite(prev_t) && t > prev_t) {
+            const double dt = t - prev_t;
+            const double gammadot = (drive[k] - prev_drive) / dt / thick[k];
+            const double dk = k_p[k] - k_r[j];
+            de = dk * gammadot * dt;
+            di = dk * dt;
+        }
+        prev_t = t;
+        prev_drive = drive[k];
+        if (t > we + 1e-12) {  // the extension after W
+            energy_after += de;
+            continue;
+        }
         if (first) {
             m.mu_start = mu_r[j];
             m.friction_drop_start = mu_p[k];
@@ -47,15 +71,8 @@ db::Measures compare(const Series& pert, const Series& ref, double wb, double we
         if (std::isfinite(rs_p[k])) m.rs_peak = std::max(m.rs_peak, rs_p[k]);
         if (std::isfinite(rs_r[j])) m.rs_ref_peak = std::max(m.rs_ref_peak, rs_r[j]);
         m.rs_final = rs_p[k];
-        if (std::isfinite(prev_t) && t > prev_t) {
-            const double dt = t - prev_t;
-            const double gammadot = (drive[k] - prev_drive) / dt / thick[k];
-            const double dk = k_p[k] - k_r[j];
-            m.energy_release += dk * gammadot * dt;
-            m.energy_integral += dk * dt;
-        }
-        prev_t = t;
-        prev_drive = drive[k];
+        m.energy_release += de;
+        m.energy_integral += di;
     }
     if (paired < 2)
         throw NumericalError("measures: the perturbed and reference series share " +
@@ -63,6 +80,17 @@ db::Measures compare(const Series& pert, const Series& ref, double wb, double we
                              std::to_string(wb) + ", " + std::to_string(we) + "]");
     m.friction_drop_start -= mu_min;
     m.stress_drop = m.friction_drop * sigma_n;
+
+    // The run ends at the step nearest xe: the extension is measured up to its last sample.
+    m.extension_end = t_all.back();
+    m.friction_drop_cycle = max_moving_mean(t_all, dmu, cycle_periods * period, wb, we);
+    if (m.extension_end > we + 1e-12) {
+        m.friction_deficit = interval_mean(t_all, dmu, we, m.extension_end);
+        if (!t_rs.empty())
+            m.rs_excess_end = interval_mean(t_rs, drs, we, std::min(m.extension_end, t_rs.back()));
+        m.energy_release_after = energy_after;
+    }
+    if (!drs.empty()) m.rs_excess_peak = *std::max_element(drs.begin(), drs.end());
     return m;
 }
 

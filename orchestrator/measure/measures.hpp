@@ -10,6 +10,15 @@
 //                          gammadot = (drive_x rate) / thickness of the perturbed run
 //   energy_integral      = sum over W of (K_pert - K_ref) * dt
 //   rs_peak, rs_final    = max over W and last value in W of the perturbed slip/stick ratio
+//
+// Over W and the extension to xe (the run's end, up to its last sample at or before xe + 1e-12;
+// measure/weakening.hpp has the functions):
+//   friction_drop_cycle  = max over W of the mean of (mu_ref - mu_pert) over 3 periods
+//   friction_deficit     = mean of (mu_ref - mu_pert) over the extension [we, xe]
+//   energy_release_after = the sum of E's terms over the extension
+//   rs_excess_peak       = max over W + extension of (R_s,pert - R_s,ref)
+//   rs_excess_end        = mean of (R_s,pert - R_s,ref) over the extension
+// (NaN, stored as NULL, when there is no extension.)
 
 #include "db/store.hpp"
 #include "observe/series.hpp"
@@ -17,6 +26,6 @@
 namespace gouge::measure {
 
 db::Measures compare(const Series& pert, const Series& ref, double window_begin, double window_end,
-                     double sigma_n);
+                     double sigma_n, double extension_end, double period);
 
 }  // namespace gouge::measure

@@ -46,21 +46,30 @@ std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
         const campaign::TimesRule& rule = spec.times[pi];
         const int n = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
         for (int i = 0; i < n; ++i) {
-            for (double a : spec.amplitudes) {
+            const json times = rule.listed.empty()
+                                   ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
+                                   : json{{"listed", rule.listed[i]}};
+            // The amplitudes (0 first: the control), then the twins of the control.
+            const size_t n_runs = spec.amplitudes.size() + static_cast<size_t>(spec.twins);
+            for (size_t k = 0; k < n_runs; ++k) {
+                const bool twin = k >= spec.amplitudes.size();
                 db::RunRow q;
                 q.kind = "perturbed";
                 q.pressure_mpa = p;
                 q.parent = r.id;
                 q.vibration_index = i;
-                q.amplitude = a;
-                json times = rule.listed.empty()
-                                 ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
-                                 : json{{"listed", rule.listed[i]}};
+                q.amplitude = twin ? 0.0 : spec.amplitudes[k];
                 json qp = {{"kind", q.kind},
                            {"parent", r.id},
                            {"time", times},
-                           {"amplitude", a},
+                           {"amplitude", *q.amplitude},
+                           {"extension", spec.extension},
                            {"vibration", spec.canonical.value("vibration", json::object())}};
+                if (twin) {
+                    q.twin = static_cast<int>(k - spec.amplitudes.size()) + 1;
+                    qp["twin"] = *q.twin;
+                    qp["nudge"] = twin_nudge(spec, *q.twin);
+                }
                 q.params_json = qp.dump();
                 q.id = canonical_hash(qp) + canonical_hash(json{{"salt", qp}});
                 rows.push_back(q);
@@ -127,17 +136,27 @@ double window_end(const campaign::Spec& spec, double t_prime) {
     return t_prime + spec.vibration.duration + 4 * spec.vibration.tau;
 }
 
-json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime) {
-    return {{"boundary_sets",
-             {{{"name", "substrate_outer"},
-               {"y",
-                {{"vibration",
-                  {{"amplitude", amplitude},
-                   {"frequency", spec.vibration.frequency},
-                   {"tau", spec.vibration.tau},
-                   {"duration", spec.vibration.duration},
-                   {"t_prime", t_prime}}}}}}}},
-            {"dense_windows", {{window_begin(spec, t_prime), window_end(spec, t_prime)}}}};
+double run_end(const campaign::Spec& spec, double t_prime) {
+    return window_end(spec, t_prime) + spec.extension;
+}
+
+json twin_nudge(const campaign::Spec& spec, int twin) {
+    return {{"particle", "first_gouge"}, {"dx", twin * spec.twin_nudge}};
+}
+
+json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime, int twin) {
+    json patch = {{"boundary_sets",
+                   {{{"name", "substrate_outer"},
+                     {"y",
+                      {{"vibration",
+                        {{"amplitude", amplitude},
+                         {"frequency", spec.vibration.frequency},
+                         {"tau", spec.vibration.tau},
+                         {"duration", spec.vibration.duration},
+                         {"t_prime", t_prime}}}}}}}},
+                  {"dense_windows", {{window_begin(spec, t_prime), run_end(spec, t_prime)}}}};
+    if (twin > 0) patch["nudge"] = twin_nudge(spec, twin);
+    return patch;
 }
 
 }  // namespace gouge::plan

@@ -36,9 +36,14 @@ struct Layout {
 nlohmann::json consolidation_scene(const campaign::Spec& spec, double pressure_mpa);
 // The patch that turns a consolidated state into the reference shear.
 nlohmann::json shear_patch(const campaign::Spec& spec, double pressure_mpa);
-// The patch of a perturbed run: the substrate's outer sheet vibrates, W sampled at every step.
-nlohmann::json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime);
+// The patch of a perturbed run: the substrate's outer sheet vibrates, W and the extension after it
+// sampled at every step; twin k > 0 (amplitude 0) also gets the nudge of twin_nudge(spec, k).
+nlohmann::json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime,
+                               int twin = 0);
+nlohmann::json twin_nudge(const campaign::Spec& spec, int twin);
 double window_begin(const campaign::Spec& spec, double t_prime);
 double window_end(const campaign::Spec& spec, double t_prime);
+// End of a perturbed run: W's end plus the extension.
+double run_end(const campaign::Spec& spec, double t_prime);
 
 }  // namespace gouge::plan

@@ -65,15 +65,27 @@ json* Campaign::baseline = nullptr;
 
 TEST_F(Campaign, RecordsEveryVibrationTimeAndAmplitudeWithAnExactZeroControl) {
     const json& rows = *baseline;
-    ASSERT_EQ(rows.size(), 6u);  // 2 vibration times x (control + 2 amplitudes)
+    ASSERT_EQ(rows.size(), 8u);  // 2 vibration times x (control + 2 amplitudes + 1 twin)
+    int twins = 0;
     for (const json& r : rows) {
+        EXPECT_TRUE(r["shear_stress"].is_number());
+        EXPECT_TRUE(r["friction_deficit"].is_number());  // every run has its extension
+        EXPECT_TRUE(r["friction_drop_cycle"].is_number());
+        if (r["twin"].is_number()) {  // nudged by 1e-12 L0: a different run, measured
+            ++twins;
+            EXPECT_EQ(r["amplitude"].get<double>(), 0.0);
+            EXPECT_NE(r["friction_deficit"].get<double>(), 0.0);
+            continue;
+        }
         EXPECT_GE(r["friction_drop"].get<double>(), 0.0);
         if (r["amplitude"].get<double>() == 0.0) {
             EXPECT_EQ(r["friction_drop"].get<double>(), 0.0);  // exactly: a bit-exact fork
             EXPECT_EQ(r["energy_release"].get<double>(), 0.0);
+            EXPECT_EQ(r["friction_deficit"].get<double>(), 0.0);
+            EXPECT_EQ(r["friction_drop_cycle"].get<double>(), 0.0);
         }
-        EXPECT_TRUE(r["shear_stress"].is_number());
     }
+    EXPECT_EQ(twins, 2);
     // Larger vibration, larger drop, at both vibration times.
     for (int i = 0; i < 2; ++i) {
         double small = -1, large = -1;
@@ -101,19 +113,40 @@ TEST_F(Campaign, QueryFormatsParseAndTablesExist) {
         EXPECT_EQ(std::count(line.begin(), line.end(), ','),
                   std::count(header.begin(), header.end(), ','));
     }
-    EXPECT_EQ(n, 6);
+    EXPECT_EQ(n, 8);
     EXPECT_EQ(
-        json::parse(run_command(bin + " query " + dir + " energies --format json").out).size(), 6u);
-    EXPECT_NE(run_command(bin + " query " + dir + " runs").out.find("(8 rows)"), std::string::npos);
+        json::parse(run_command(bin + " query " + dir + " energies --format json").out).size(), 8u);
+    EXPECT_NE(run_command(bin + " query " + dir + " runs").out.find("(10 rows)"),
+              std::string::npos);
     const CommandResult sql = run_command(
         bin + " query " + dir + " --sql 'SELECT count(*) AS n FROM measures' --format json");
-    EXPECT_EQ(json::parse(sql.out)[0]["n"], 6);
+    EXPECT_EQ(json::parse(sql.out)[0]["n"], 8);
     const CommandResult ro = run_command(bin + " query " + dir + " --sql 'DELETE FROM measures'");
     EXPECT_NE(ro.exit_code, 0) << "the query connection is read-only";
-    EXPECT_EQ(drops(*root / "reference").size(), 6u);
+    EXPECT_EQ(drops(*root / "reference").size(), 8u);
     const CommandResult st = run_command(bin + " status " + dir);
-    EXPECT_NE(st.out.find("perturbed: done=6"), std::string::npos) << st.out;
+    EXPECT_NE(st.out.find("perturbed: done=8"), std::string::npos) << st.out;
     EXPECT_EQ(run_command(bin + " query " + (*root / "nowhere").string()).exit_code, 2);
+}
+
+TEST_F(Campaign, ThresholdsPerTimeAndOverTheMedianAgainstTheTwinFloor) {
+    const CommandResult r =
+        run_command(bin + " query " + (*root / "reference").string() + " thresholds --format json");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const json rows = json::parse(r.out);
+    ASSERT_EQ(rows.size(), 6u);  // 2 measures x (2 vibration times + the median)
+    int medians = 0;
+    for (const json& t : rows) {
+        EXPECT_EQ(t["pressure_mpa"], 40.0);
+        EXPECT_EQ(t["twins"], 1);
+        EXPECT_GT(t["noise_floor"].get<double>(), 0.0) << t;  // the twin differs
+        EXPECT_EQ(t["paper_no_release_up_to"], 1e-6);
+        if (t["vibration_index"].is_null()) ++medians;
+        if (!t["threshold_amplitude"].is_null()) {
+            EXPECT_TRUE(t["threshold_amplitude"] == 1e-5 || t["threshold_amplitude"] == 1e-4);
+        }
+    }
+    EXPECT_EQ(medians, 2);
 }
 
 TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
@@ -182,18 +215,22 @@ TEST_P(BadCampaign, IsRejectedWithFileKeyAndExpectation) {
 
 INSTANTIATE_TEST_SUITE_P(
     Kinds, BadCampaign,
-    ::testing::Values(BadCase{"unknown_key", R"({"amplitude": [1]})", "/amplitude: unknown key"},
-                      BadCase{"negative_pressure", R"({"pressures_MPa": [-4]})",
-                              "/pressures_MPa/0 = -4: must be > 0 (MPa)"},
-                      BadCase{"amplitude", R"({"amplitudes": [1e-5, "big"]})",
-                              "/amplitudes/1 = \"big\": must be in [0, 1] (L0)"},
-                      BadCase{"missing_scene", R"({"scene": null})", "/scene: missing"},
-                      BadCase{"late_time", R"({"vibration_times": {"times": [5.0]}})",
-                              "must lie in [fork_lead, shear duration - 0.1]"},
-                      BadCase{"fork_lead", R"({"vibration": {"fork_lead": 0.01}})",
-                              "/vibration/fork_lead = 0.01: must be >= 10 tau"},
-                      BadCase{"velocity", R"({"shear": {"velocity": 0}})",
-                              "/shear/velocity = 0: must be > 0 (L0/t0)"}),
+    ::testing::Values(
+        BadCase{"unknown_key", R"({"amplitude": [1]})", "/amplitude: unknown key"},
+        BadCase{"negative_pressure", R"({"pressures_MPa": [-4]})",
+                "/pressures_MPa/0 = -4: must be > 0 (MPa)"},
+        BadCase{"amplitude", R"({"amplitudes": [1e-5, "big"]})",
+                "/amplitudes/1 = \"big\": must be in [0, 1] (L0)"},
+        BadCase{"missing_scene", R"({"scene": null})", "/scene: missing"},
+        BadCase{"late_time", R"({"vibration_times": {"times": [5.0]}})",
+                "must lie in [fork_lead, shear duration - 0.1]"},
+        BadCase{"fork_lead", R"({"vibration": {"fork_lead": 0.01}})",
+                "/vibration/fork_lead = 0.01: must be >= 10 tau"},
+        BadCase{"velocity", R"({"shear": {"velocity": 0}})",
+                "/shear/velocity = 0: must be > 0 (L0/t0)"},
+        BadCase{"twins", R"({"twins": 1.5})", "/twins = 1.5: must be an integer"},
+        BadCase{"many_twins", R"({"twins": 11})", "/twins = 11: must be an integer in [0, 10]"},
+        BadCase{"extension", R"({"extension": -0.1})", "/extension = -0.1: must be >= 0 (t0)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
