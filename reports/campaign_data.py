@@ -1,4 +1,4 @@
-"""Reading a campaign folder: DIR/campaign.db (schema db/migrations/0001_init.sql) and the HDF5
+"""Reading a campaign folder: DIR/campaign.db (schema db/migrations/*.sql) and the HDF5
 run files that runs.output names (relative to DIR).
 
 Nothing here draws; make_report.py does. Every reader tolerates missing pieces: a run without an

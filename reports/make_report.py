@@ -191,6 +191,65 @@ def thresholds(events, pressures, noise):
     return out
 
 
+# Ferdowsi et al. (2013): no measurable energy release for A <= this (L0) at each pressure (MPa)
+PAPER_NO_RELEASE = {4.0: 5e-7, 40.0: 1e-6}
+WEAKENING_MEASURES = ("friction_deficit", "energy_release")
+
+
+def _num(v):
+    return float(v) if finite(v) else float("nan")
+
+
+def threshold_amplitude(pairs, floor):
+    """pairs: [(A, value)] ascending in A. The smallest A whose value, and every larger A's value,
+    exceeds floor; None if there is none or the floor is not finite (no twins)."""
+    if not finite(floor):
+        return None
+    found = None
+    for a, v in reversed(pairs):
+        if not (finite(v) and v > floor):
+            break
+        found = a
+    return found
+
+
+def weakening_thresholds(events, pressures):
+    """{pressure: {measure: {"by_time": [...], "median": {...}}, "paper_no_release_up_to"}}, the
+    same rule as `campaign query DIR thresholds` (orchestrator/measure/thresholds.cpp): per
+    vibration time the noise floor is NOISE_FACTOR x the RMS of the twins' values (the control's is
+    0); over the times, the median of the floors against the median over the times at each A."""
+    out = {}
+    for p in pressures:
+        mine = [e for e in events if e["pressure_mpa"] == p and e["vibration_index"] is not None]
+        times = sorted({e["vibration_index"] for e in mine})
+        res = {"paper_no_release_up_to": PAPER_NO_RELEASE.get(p)}
+        for m in WEAKENING_MEASURES:
+            by_time, across, floors, counts = [], {}, [], []
+            for i in times:
+                ev = [e for e in mine if e["vibration_index"] == i]
+                twins = [_num(e.get(m)) for e in ev if e.get("twin")]
+                pairs = sorted((e["amplitude"], _num(e.get(m))) for e in ev
+                               if not e.get("twin") and e["amplitude"] > 0)
+                floor = NOISE_FACTOR * math.sqrt(sum(x * x for x in twins) / len(twins)) \
+                    if twins else float("nan")
+                by_time.append({"vibration_index": i, "t_prime": ev[0]["t_prime"],
+                                "twins": len(twins), "noise_floor": _clean(floor),
+                                "amplitude": threshold_amplitude(pairs, floor)})
+                for a, v in pairs:
+                    across.setdefault(a, []).append(v)
+                if finite(floor):
+                    floors.append(floor)
+                counts.append(len(twins))
+            med = sorted((a, float(np.median(v))) for a, v in across.items())
+            floor = float(np.median(floors)) if floors else float("nan")
+            res[m] = {"by_time": by_time,
+                      "median": {"twins": min(counts) if counts else 0,
+                                 "noise_floor": _clean(floor),
+                                 "amplitude": threshold_amplitude(med, floor)}}
+        out[p] = res
+    return out
+
+
 def fit_events(events):
     """Events that enter the E vs dtau fit: A > 0, dtau > 0 and E > 0."""
     return [e for e in events if e["amplitude"] > 0 and finite(e["stress_drop"])
@@ -470,6 +529,7 @@ def build(folder, outdir):
     events = c.events()
     noise = noise_levels(events, pressures)
     thr = thresholds(events, pressures, noise)
+    weak = weakening_thresholds(events, pressures)
     fit = exponent(events)
     fit_by_p = {p: exponent([e for e in events if e["pressure_mpa"] == p]) for p in pressures}
 
@@ -558,6 +618,7 @@ def build(folder, outdir):
     attempt("Fig. 10 — energy release vs shear-stress drop", f10)
 
     summary = _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected)
+    summary["weakening_threshold"] = {("%g" % p): w for p, w in weak.items()}
     out.write_text("summary.json", json.dumps(summary, indent=1, sort_keys=True, default=_json))
     out.write_text("index.html", _html(c, summary, figures))
     return summary, unexpected
@@ -620,7 +681,8 @@ def _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected):
         "generated": time.strftime("%Y-%m-%d %H:%M:%S"),
         "pressures_mpa": pressures,
         "events": len([e for e in events if e["amplitude"] > 0]),
-        "controls": len([e for e in events if e["amplitude"] == 0]),
+        "controls": len([e for e in events if e["amplitude"] == 0 and not e.get("twin")]),
+        "twins": len([e for e in events if e.get("twin")]),
         "threshold": {("%g" % p): {"amplitude": thr[p]["amplitude"], "noise": thr[p]["noise"],
                                    "noise_source": thr[p]["noise_source"],
                                    "median_drop_by_amplitude":
@@ -662,6 +724,9 @@ def _html(c, s, figures):
             "%s &nbsp;(noise level %.3g: %s)"
             % ("A = %s L0" % fmt_a(a) if a is not None else "none: no amplitude exceeds the noise",
                t["noise"], e(t["noise_source"])))
+    for p, w in s.get("weakening_threshold", {}).items():
+        row("weakening threshold at %s MPa (A above 3 × twin spread for good)" % p,
+            _weakening_cell(w))
     f = s["energy_exponent"]
     if f is not None:
         err = "%.2g" % f["b_err"] if f["b_err"] is not None else "n/a"
@@ -678,6 +743,7 @@ def _html(c, s, figures):
     row("total solver time", "%.1f s (%.2f h) over %d runs"
         % (s["solver_seconds"], s["solver_seconds"] / 3600.0, s["runs"]))
     h.append('</table>')
+    h.extend(_weakening_table(s.get("weakening_threshold", {})))
     states = ["pending", "running", "done", "failed"]
     h.append('<h3>Runs by kind and state</h3><table><tr><th>kind</th>%s<th>total</th></tr>'
              % "".join("<th>%s</th>" % x for x in states))
@@ -701,6 +767,53 @@ def _html(c, s, figures):
             h.append('<p class="note">%s</p>' % e(fg["note"]))
     h.append('</body></html>\n')
     return "\n".join(h)
+
+
+def _amp(a):
+    return "A = %s L0" % fmt_a(a) if a is not None else "none"
+
+
+def _weakening_cell(w):
+    e = html.escape
+    parts = []
+    for m, name in (("friction_deficit", "persistent friction deficit"),
+                    ("energy_release", "energy release E")):
+        med = w[m]["median"]
+        if not med["twins"]:
+            parts.append("%s: no twins, no noise floor" % name)
+            continue
+        parts.append("%s: %s (floor %.3g, %d twins per time)"
+                     % (name, _amp(med["amplitude"]), med["noise_floor"], med["twins"]))
+    paper = w["paper_no_release_up_to"]
+    parts.append("paper: no measurable energy release for A ≤ %s L0" % fmt_a(paper)
+                 if paper is not None else "paper: not studied at this pressure")
+    return "<br>".join(e(x) for x in parts)
+
+
+def _weakening_table(weak):
+    if not weak:
+        return []
+    h = ['<h3>Weakening thresholds per vibration time</h3>',
+         '<p>Noise floor: 3 × the RMS over the twins (amplitude-0 forks nudged by 1e-12 L0) of '
+         'each measure against the control; threshold: the smallest A above the floor with every '
+         'larger A above it too. Definitions: <code>db/README.md</code>.</p>',
+         '<table><tr><th>σn</th><th>vibration</th><th>t′</th><th>twins</th>'
+         '<th>deficit floor</th><th>deficit threshold</th><th>E floor</th>'
+         '<th>E threshold</th></tr>']
+    for p, w in weak.items():
+        for d, en in zip(w["friction_deficit"]["by_time"] + [w["friction_deficit"]["median"]],
+                         w["energy_release"]["by_time"] + [w["energy_release"]["median"]]):
+            label = d.get("vibration_index", "median")
+            tp = "%.4g" % d["t_prime"] if finite(d.get("t_prime")) else ""
+            h.append("<tr><td>%s MPa</td><td>%s</td><td>%s</td><td>%d</td><td>%s</td><td>%s</td>"
+                     "<td>%s</td><td>%s</td></tr>"
+                     % (p, label, tp, d["twins"],
+                        "%.3g" % d["noise_floor"] if d["noise_floor"] is not None else "–",
+                        _amp(d["amplitude"]),
+                        "%.3g" % en["noise_floor"] if en["noise_floor"] is not None else "–",
+                        _amp(en["amplitude"])))
+    h.append('</table>')
+    return h
 
 
 def main(argv=None):

@@ -2,7 +2,7 @@
 """Tests of reports/ (make_report.py and fit.py) on synthetic campaign folders.
 
 Run: python3 tests/reports/test_reports.py     (from anywhere; about 10-20 s)
-Builds, in a temporary folder, campaign databases from db/migrations/0001_init.sql with fake runs
+Builds, in a temporary folder, campaign databases from db/migrations/*.sql with fake runs
 and HDF5 run files, runs reports/make_report.py on them and checks the figures, index.html,
 summary.json, the fitted E ~ dtau^b exponent and the exit codes. Prints "N passed, M failed" as
 its last line and exits non-zero on any failure.
@@ -33,7 +33,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, ROOT)
 from reports.fit import power_law_fit  # noqa: E402
 
-MIGRATION = os.path.join(ROOT, "db", "migrations", "0001_init.sql")
+MIGRATIONS = [os.path.join(ROOT, "db", "migrations", f)
+              for f in ("0001_init.sql", "0002_weakening.sql")]
 MAKE_REPORT = os.path.join(ROOT, "reports", "make_report.py")
 MPA = 150.0
 
@@ -88,19 +89,21 @@ def write_run_file(path, p, t, mu, ke, rs, radius=None, group=None):
             s.create_dataset("group", data=group.astype(np.int32))
 
 
-def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs=True):
+def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs=True, schema=2):
     """A campaign folder with 2 pressures x 3 vibration times x 4 amplitudes + an A=0 control
-    per vibration time. Measures follow E = c * dtau**exponent * 10**N(0, log_noise).
-    files=False: the database names run files that do not exist (and some runs have none).
-    Returns a dict of what was put in (for the assertions)."""
+    per vibration time (schema 2: + 2 twins of it). Measures follow
+    E = c * dtau**exponent * 10**N(0, log_noise); schema 2 adds a persistent friction deficit
+    (weakening()). files=False: the database names run files that do not exist (and some runs have
+    none). Returns a dict of what was put in (for the assertions)."""
     rng = np.random.default_rng(seed)
     os.makedirs(folder, exist_ok=True)
     con = sqlite3.connect(os.path.join(folder, "campaign.db"))
-    with open(MIGRATION) as f:
-        con.executescript(f.read())
+    for path in MIGRATIONS[:schema]:
+        with open(path) as f:
+            con.executescript(f.read())
     con.execute("INSERT INTO campaigns (id, name, file, spec_hash, spec_json, created) "
                 "VALUES (1, 'synthetic', 'synthetic.json', 'abc', '{}', 0)")
-    info = {"events": [], "controls": []}
+    info = {"events": [], "controls": [], "twins": []}
     if not runs:
         con.commit()
         con.close()
@@ -136,25 +139,37 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
             level = levels[vi]
             con.execute("INSERT INTO fork_points VALUES (?, ?, ?, ?, ?, ?, ?)",
                         (ref, vi, tp, tp - 0.1, "runs/ck.h5", level / sig, level))
-            for a in [0.0] + AMPLITUDES:
-                rid = "pert%g_%d_%g" % (p, vi, a)
+            twins = [1, 2] if schema >= 2 else []
+            for a, twin in [(0.0, None)] + [(0.0, k) for k in twins] + \
+                    [(a, None) for a in AMPLITUDES]:
+                rid = "pert%g_%d_%g" % (p, vi, a) + ("_twin%d" % twin if twin else "")
                 out = "runs/%s.h5" % rid
                 if not files and a == AMPLITUDES[0]:
                     out = None
                 add_run(rid, "perturbed", p, out, parent=ref, vi=vi, tp=tp, a=a, seconds=20.0)
+                if twin:
+                    con.execute("UPDATE runs SET twin = ? WHERE id = ?", (twin, rid))
                 if a == 0:
-                    drop = 1e-4 * (0.5 + vi)  # std 1e-4 over 3 controls: noise 3e-4
-                    energy = rng.normal(0, 1e-6)
+                    drop = 1e-4 * (0.5 + vi) + (2e-5 * (-1) ** twin if twin else 0)
+                    energy = rng.normal(0, 1e-6) if not twin else 1e-9 * (-1) ** twin * (1 + vi)
                 else:
                     drop = 0.01 * (a / 1e-5) ** 0.9 * (level / sig / 0.25)
                     energy = c_energy * (drop * sig) ** exponent * 10 ** rng.normal(0, log_noise)
+                deficit = weakening(vi, a, twin)
                 (info["controls"] if a == 0 else info["events"]).append((p, vi, a, drop, energy))
+                if twin:
+                    info["twins"].append((p, vi, a, drop, energy, deficit))
+                elif a > 0:
+                    info["events"][-1] += (deficit,)
                 con.execute("INSERT INTO measures (run_id, window_begin, window_end, mu_start, "
                             "friction_drop, friction_drop_start, stress_drop, energy_release, "
                             "energy_integral, rs_peak, rs_final, rs_ref_peak) "
                             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                             (rid, tp - 0.04, tp + 0.06, float(ref_mu(p, tp - 0.04)), drop, drop,
                              drop * sig, energy, energy, 0.1, 0.06, 0.05))
+                if schema >= 2:
+                    con.execute("UPDATE measures SET friction_deficit = ? WHERE run_id = ?",
+                                (deficit if twin or a > 0 else 0.0, rid))
                 if files:
                     t = np.arange(tp - 0.1, tp + 0.06 + 1e-9, 1e-4)
                     bump = window_shape(t, tp)
@@ -170,6 +185,17 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
     con.commit()
     con.close()
     return info
+
+
+def weakening(vi, a, twin):
+    """Persistent friction deficit of the synthetic runs: twins +-1e-5 (1 + vi) (floor
+    3e-5 (1 + vi)); a step of 2e-3 from A = 1e-5 up; at vibration 0 a fluke of 1e-3 at A = 1e-7
+    that the rule must not take (A = 1e-6 is below the floor)."""
+    if twin:
+        return 1e-5 * (1 + vi) * (-1) ** twin
+    if a >= 1e-5:
+        return 2e-3
+    return 1e-3 if (vi == 0 and a == 1e-7) else 1e-6
 
 
 def run_report(folder, *extra):
@@ -253,11 +279,38 @@ class FullCampaign(unittest.TestCase):
         c = self.summary["run_counts"]
         self.assertEqual(c["reference"], {"done": 2})
         self.assertEqual(c["consolidate"], {"done": 2})
-        self.assertEqual(c["perturbed"]["done"], 2 * 3 * 5)
+        self.assertEqual(c["perturbed"]["done"], 2 * 3 * 7)  # 4 amplitudes, control, 2 twins
         self.assertEqual(c["perturbed"]["pending"], 1)
         self.assertEqual(c["perturbed"]["failed"], 1)
-        self.assertAlmostEqual(self.summary["solver_seconds"], 2 * 50 + 2 * 300 + 30 * 20)
+        self.assertAlmostEqual(self.summary["solver_seconds"], 2 * 50 + 2 * 300 + 42 * 20)
+        self.assertEqual((self.summary["controls"], self.summary["twins"]), (6, 12))
         self.assertIn("Runs by kind and state", self.index)
+
+
+    def test_weakening_threshold_against_twins(self):
+        for p, paper in ((4.0, 5e-7), (40.0, 1e-6)):
+            w = self.summary["weakening_threshold"]["%g" % p]
+            self.assertEqual(w["paper_no_release_up_to"], paper)
+            d = w["friction_deficit"]
+            # the fluke at A = 1e-7 (vibration 0) is above the floor, A = 1e-6 is not: 1e-5
+            self.assertEqual([t["amplitude"] for t in d["by_time"]], [1e-5] * 3)
+            for vi, t in enumerate(d["by_time"]):
+                self.assertEqual(t["twins"], 2)
+                self.assertAlmostEqual(t["noise_floor"], 3e-5 * (1 + vi), places=15)
+            self.assertEqual(d["median"]["amplitude"], 1e-5)
+            self.assertAlmostEqual(d["median"]["noise_floor"], 6e-5, places=15)
+            # E of every event is far above twins of +-1e-9: the smallest amplitude
+            self.assertEqual(w["energy_release"]["median"]["amplitude"], 1e-7)
+        self.assertIn("weakening threshold at 40 MPa", self.index)
+        self.assertIn("paper: no measurable energy release for A ≤ 1e-06 L0", self.index)
+        self.assertIn("Weakening thresholds per vibration time", self.index)
+
+    def test_threshold_rule_needs_every_larger_amplitude_above(self):
+        from reports.make_report import threshold_amplitude
+        pairs = list(zip([1, 2, 3, 4, 5], [0, 5, 0, 5, 5]))
+        self.assertEqual(threshold_amplitude(pairs, 1.0), 4)
+        self.assertIsNone(threshold_amplitude(pairs, float("nan")))
+        self.assertIsNone(threshold_amplitude(list(zip([1, 2], [5, 0])), 1.0))
 
 
 class MissingFiles(unittest.TestCase):
@@ -268,7 +321,7 @@ class MissingFiles(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="gouge-report-test-")
         cls.dir = os.path.join(cls.tmp, "nofiles")
-        cls.info = make_campaign(cls.dir, exponent=1.5, files=False, seed=11)
+        cls.info = make_campaign(cls.dir, exponent=1.5, files=False, seed=11, schema=1)
         cls.proc = run_report(cls.dir, "--out", os.path.join(cls.tmp, "elsewhere"))
         cls.out = os.path.join(cls.tmp, "elsewhere")
         cls.index = open(os.path.join(cls.out, "index.html"), encoding="utf-8").read()
@@ -280,6 +333,12 @@ class MissingFiles(unittest.TestCase):
 
     def test_exit_code_zero(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+
+    def test_schema_one_has_no_twins_and_no_weakening_threshold(self):
+        w = self.summary["weakening_threshold"]["40"]
+        self.assertIsNone(w["friction_deficit"]["median"]["amplitude"])
+        self.assertEqual(w["friction_deficit"]["median"]["twins"], 0)
+        self.assertIn("no twins, no noise floor", self.index)
 
     def test_exponent_recovers_1_5(self):
         f = self.summary["energy_exponent"]
