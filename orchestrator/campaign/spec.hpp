@@ -48,8 +48,9 @@ struct Spec {
     VibrationSpec vibration;
     std::vector<double> amplitudes;  // L0; 0 (the control) is always added
     std::vector<TimesRule> times;    // one per pressure
-    // Twins: per vibration time, this many amplitude-0 forks with the first gouge particle moved by
-    // k * twin_nudge in X (k = 1..twins): their spread against the control is the chaos floor.
+    // Twins: per vibration time, this many amplitude-0 forks with the most loaded gouge particle
+    // moved by k * twin_nudge in X (k = 1..twins): their spread against the control is the chaos
+    // floor.
     int twins = 0;
     double twin_nudge = 1e-12;  // L0
     double extension = 0.1;     // t0 every perturbed run continues past the window W

@@ -141,7 +141,7 @@ double run_end(const campaign::Spec& spec, double t_prime) {
 }
 
 json twin_nudge(const campaign::Spec& spec, int twin) {
-    return {{"particle", "first_gouge"}, {"dx", twin * spec.twin_nudge}};
+    return {{"particle", "loaded_gouge"}, {"dx", twin * spec.twin_nudge}};
 }
 
 json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prime, int twin) {

@@ -71,12 +71,26 @@ Nudge read_nudge(JsonReader& r, const Simulation& sim, const json& patch) {
     const json& o = patch.at("nudge");
     if (!r.object(o, "/nudge", {"particle", "dx", "dy", "dz"})) return n;
     const json who = o.value("particle", json());
+    auto free_gouge = [&](Index i) {
+        return sim.p.group[i].kind == Kind::gouge && sim.p.inv_mass[i] > 0;
+    };
     if (who == "first_gouge") {
         for (Index i = 0; i < sim.p.size(); ++i)
-            if (sim.p.group[i].kind == Kind::gouge && sim.p.inv_mass[i] > 0 &&
-                (n.particle < 0 || sim.p.id[i] < sim.p.id[n.particle]))
+            if (free_gouge(i) && (n.particle < 0 || sim.p.id[i] < sim.p.id[n.particle]))
                 n.particle = i;
         if (n.particle < 0) r.error("/nudge/particle", who, "the run has no free gouge particle");
+    } else if (who == "loaded_gouge") {
+        // The largest force of the last evaluation: a particle in contact, whose nudge reaches
+        // its neighbours at the next step (a rattler's would wait for its next collision).
+        double most = 0;
+        for (Index i = 0; i < sim.p.size(); ++i) {
+            const double f = sim.p.f.col(i).squaredNorm();
+            if (free_gouge(i) &&
+                (f > most || (f == most && f > 0 && sim.p.id[i] < sim.p.id[n.particle])))
+                most = f, n.particle = i;
+        }
+        if (n.particle < 0)
+            r.error("/nudge/particle", who, "no free gouge particle carries a force");
     } else if (who.is_number_integer()) {
         const auto it = std::find(sim.p.id.begin(), sim.p.id.end(), who.get<Id>());
         if (it == sim.p.id.end() || sim.p.inv_mass[it - sim.p.id.begin()] == 0)
@@ -84,7 +98,8 @@ Nudge read_nudge(JsonReader& r, const Simulation& sim, const json& patch) {
         else
             n.particle = static_cast<Index>(it - sim.p.id.begin());
     } else {
-        r.error("/nudge/particle", who, "must be a particle id or \"first_gouge\"");
+        r.error("/nudge/particle", who,
+                "must be a particle id, \"first_gouge\" or \"loaded_gouge\"");
     }
     const char* keys[3] = {"dx", "dy", "dz"};
     for (int a = 0; a < 3; ++a)

@@ -6,8 +6,8 @@
 //    "dense_windows": [[t0, t1]], "damping": 0, "materials": [...]}
 // Each named set is first rebased (its reference positions become its current positions), so the
 // new motion starts exactly where the old one left the set; axes not given are then fixed. A
-// velocity ramp's "start" defaults to the current time. "nudge": {"particle": ID or
-// "first_gouge", "dx": d, "dy": d, "dz": d} moves one free particle once, when the patch is
+// velocity ramp's "start" defaults to the current time. "nudge": {"particle": ID, "first_gouge"
+// or "loaded_gouge", "dx": d, "dy": d, "dz": d} moves one free particle once, when the patch is
 // applied (|d| <= 1e-3 L0): a twin of a run, differing from it at round-off level.
 
 #include "engine/simulation.hpp"

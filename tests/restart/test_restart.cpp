@@ -148,19 +148,39 @@ TEST(Fork, AZeroAmplitudePatchEqualsTheParentAndANudgedOneIsATwin) {
     control.sim.advance(400);
     expect_same_run(parent, control.sim);
 
-    patch["nudge"] = {{"particle", "first_gouge"}, {"dx", 1e-12}};
-    RestoredRun twin = read_run_file(path);
-    const Mat3X before = twin.sim.p.x;
-    apply_drive_patch(twin.sim, patch, "patch");
-    const Mat3X moved = twin.sim.p.x - before;
-    EXPECT_NEAR(moved.cwiseAbs().sum(), 1e-12, 1e-14);  // one particle, in X only
-    Index nudged = 0;
-    moved.row(0).cwiseAbs().maxCoeff(&nudged);
-    EXPECT_EQ(twin.sim.p.group[nudged].kind, Kind::gouge);
-    twin.sim.advance(400);
+    for (const char* who : {"first_gouge", "loaded_gouge"}) {
+        patch["nudge"] = {{"particle", who}, {"dx", 1e-12}};
+        RestoredRun twin = read_run_file(path);
+        const Mat3X before = twin.sim.p.x;
+        apply_drive_patch(twin.sim, patch, "patch");
+        const Mat3X moved = twin.sim.p.x - before;
+        EXPECT_NEAR(moved.cwiseAbs().sum(), 1e-12, 1e-14) << who;  // one particle, in X only
+        Index nudged = 0;
+        moved.row(0).cwiseAbs().maxCoeff(&nudged);
+        EXPECT_EQ(twin.sim.p.group[nudged].kind, Kind::gouge) << who;
+        if (std::string(who) == "loaded_gouge") {
+            for (Index i = 0; i < twin.sim.p.size(); ++i) {
+                if (twin.sim.p.group[i].kind == Kind::gouge && twin.sim.p.inv_mass[i] > 0) {
+                    ASSERT_LE(twin.sim.p.f.col(i).norm(), twin.sim.p.f.col(nudged).norm());
+                }
+            }
+            // in contact: its neighbours feel the nudge at the next evaluation
+            RestoredRun same = read_run_file(path);
+            apply_drive_patch(same.sim, {{"boundary_sets", patch["boundary_sets"]}}, "patch");
+            same.sim.advance(1);
+            twin.sim.advance(1);
+            Index touched = 0;
+            for (Index i = 0; i < twin.sim.p.size(); ++i)
+                touched += i != nudged && twin.sim.p.f.col(i) != same.sim.p.f.col(i);
+            EXPECT_GT(touched, 0);
+            twin.sim.advance(399);
+        } else {
+            twin.sim.advance(400);
+        }
+        EXPECT_FALSE(bitwise_equal(parent.p.x, twin.sim.p.x)) << who;
+        EXPECT_LT((parent.p.x - twin.sim.p.x).cwiseAbs().maxCoeff(), 1e-6) << who;
+    }
     omp_set_num_threads(omp_get_num_procs());
-    EXPECT_FALSE(bitwise_equal(parent.p.x, twin.sim.p.x));
-    EXPECT_LT((parent.p.x - twin.sim.p.x).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(Fork, ANudgeOfAPrescribedOrMissingParticleIsRefused) {
