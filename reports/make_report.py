@@ -161,17 +161,17 @@ def noise_levels(events, pressures):
         mine = np.array([e["friction_drop"] for e in ctrl if e["pressure_mpa"] == p], dtype=float)
         if mine.size >= 2 and np.std(mine, ddof=1) > 0:
             out[p] = (NOISE_FACTOR * float(np.std(mine, ddof=1)),
-                      "%g x std of friction drop of the %d A=0 control runs at %s"
+                      "%g x std of friction drop of the %d A=0 runs (controls, twins) at %s"
                       % (NOISE_FACTOR, mine.size, fmt_p(p)))
         elif pooled.size >= 2 and np.std(pooled, ddof=1) > 0:
             out[p] = (NOISE_FACTOR * float(np.std(pooled, ddof=1)),
-                      "%g x std of friction drop of the %d A=0 control runs (all pressures)"
+                      "%g x std of friction drop of the %d A=0 runs (all pressures)"
                       % (NOISE_FACTOR, pooled.size))
         elif pooled.size:
-            out[p] = (FIXED_NOISE, "fixed %g: the %d A=0 control runs show no spread "
+            out[p] = (FIXED_NOISE, "fixed %g: the %d A=0 runs show no spread "
                       "(fewer than 2, or identical drops)" % (FIXED_NOISE, pooled.size))
         else:
-            out[p] = (FIXED_NOISE, "fixed %g: no A=0 control runs" % FIXED_NOISE)
+            out[p] = (FIXED_NOISE, "fixed %g: no A=0 runs" % FIXED_NOISE)
     return out
 
 
