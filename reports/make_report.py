@@ -200,6 +200,12 @@ def _num(v):
     return float(v) if finite(v) else float("nan")
 
 
+def _median(values):
+    """Median of the finite values (NULL measures are left out, as in the C++ rule); NaN if none."""
+    v = [x for x in values if finite(x)]
+    return float(np.median(v)) if v else float("nan")
+
+
 def threshold_amplitude(pairs, floor):
     """pairs: [(A, value)] ascending in A. The smallest A whose value, and every larger A's value,
     exceeds floor; None if there is none or the floor is not finite (no twins)."""
@@ -240,7 +246,7 @@ def weakening_thresholds(events, pressures):
                 if finite(floor):
                     floors.append(floor)
                 counts.append(len(twins))
-            med = sorted((a, float(np.median(v))) for a, v in across.items())
+            med = sorted((a, _median(v)) for a, v in across.items())
             floor = float(np.median(floors)) if floors else float("nan")
             res[m] = {"by_time": by_time,
                       "median": {"twins": min(counts) if counts else 0,

@@ -39,6 +39,6 @@ double twin_spread(const std::vector<double>& twin_values);
 std::optional<double> threshold_amplitude(const std::vector<double>& amplitudes,
                                           const std::vector<double>& values, double floor);
 
-double median(std::vector<double> v);  // NaN if empty
+double median(std::vector<double> v);  // of the finite values; NaN if there are none
 
 }  // namespace gouge::measure

@@ -166,6 +166,8 @@ TEST(Threshold, TheNextAmplitudesUpMustStayAboveTheFloor) {
     EXPECT_FALSE(measure::threshold_amplitude(a, {5, 5, 5, 5, 5}, NAN));  // no twins, no floor
     EXPECT_DOUBLE_EQ(measure::twin_spread({3, -4}), std::sqrt(12.5));
     EXPECT_TRUE(std::isnan(measure::twin_spread({})));
+    EXPECT_EQ(measure::median({3, NAN, 1, 2, INFINITY}), 2.0);  // NULL measures are left out
+    EXPECT_TRUE(std::isnan(measure::median({NAN})));
 }
 
 TEST(Threshold, PerTimeAndOverTheMedianOfTheTimes) {
