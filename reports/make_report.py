@@ -53,6 +53,7 @@ from matplotlib.cm import ScalarMappable  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from reports.campaign_data import Campaign, BadInput, MPA_TO_MODEL  # noqa: E402
 from reports.fit import power_law_fit  # noqa: E402
+from reports.regime import summary as regime_summary  # noqa: E402
 
 FIXED_NOISE = 1e-4       # friction-drop noise level when no usable A = 0 controls exist
 NOISE_FACTOR = 3.0       # noise = NOISE_FACTOR x std(friction_drop of A = 0 controls)
@@ -310,6 +311,37 @@ def fig_reference(c, out, p, mark):
     files = out.save_figure(fig, "fig3_4_reference_p%gMPa" % p)
     return files, ("Reference run at σn = %s: friction coefficient μ(t) and gouge kinetic energy "
                    "K_tot(t); dashed lines mark the %d vibration times t′." % (fmt_p(p), len(vt)))
+
+
+# The paper's statements on its reference runs (Ferdowsi et al. 2013, Sec. 3, Figs. 3 and 4).
+PAPER_REGIME = {
+    4.0: {"mu_range": [0.2, 0.3], "regime": "steady sliding",
+          "k_jumps": "fluctuations release a fraction of the background energy"},
+    40.0: {"mu_range": [0.1, 0.3], "regime": "stick-slip",
+           "k_jumps": "2-3 orders of magnitude above the background during slips"},
+}
+
+
+def reference_regime(c, p):
+    """reports/regime.py's numbers over the second half of the reference's shear (the first half
+    holds the loading from consolidation), beside the paper's statements; None without data."""
+    ref = next((r for r in c.references() if r["pressure_mpa"] == p and c.series(r) is not None),
+               None)
+    if ref is None:
+        return None
+    s = c.series(ref)
+    t, drive = s["time"], s["drive_x"]
+    moving = np.nonzero(drive != drive[0])[0]  # the series starts with the consolidation's
+    if len(moving) < 4:
+        return None
+    t_from = 0.5 * (t[moving[0]] + t[-1])
+    sel = t >= t_from
+    r = regime_summary(t[sel], s["mu"][sel], s["kinetic_energy"][sel])
+    r.pop("slips")
+    out = {k: _clean(v) for k, v in r.items()}
+    out.update({"t_from": float(t_from), "t_to": float(t[-1]),
+                "paper": PAPER_REGIME.get(float(p))})
+    return out
 
 
 def pick_window(c, events, p):
@@ -625,6 +657,7 @@ def build(folder, outdir):
 
     summary = _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected)
     summary["weakening_threshold"] = {("%g" % p): w for p, w in weak.items()}
+    summary["regime"] = {("%g" % p): reference_regime(c, p) for p in pressures}
     out.write_text("summary.json", json.dumps(summary, indent=1, sort_keys=True, default=_json))
     out.write_text("index.html", _html(c, summary, figures))
     return summary, unexpected
@@ -730,6 +763,8 @@ def _html(c, s, figures):
             "%s &nbsp;(noise level %.3g: %s)"
             % ("A = %s L0" % fmt_a(a) if a is not None else "none: no amplitude exceeds the noise",
                t["noise"], e(t["noise_source"])))
+    for p, g in s.get("regime", {}).items():
+        row("reference regime at %s MPa" % p, _regime_cell(g))
     for p, w in s.get("weakening_threshold", {}).items():
         row("weakening threshold at %s MPa (A above 3 × twin spread for good)" % p,
             _weakening_cell(w))
@@ -777,6 +812,28 @@ def _html(c, s, figures):
 
 def _amp(a):
     return "A = %s L0" % fmt_a(a) if a is not None else "none"
+
+
+def _regime_cell(g):
+    if g is None:
+        return "no readable reference series"
+
+    def f(v, spec="%.3g"):
+        return "n/a" if v is None else spec % v
+    ours = ("t = %.4g–%.4g t0: μ mean %s (p5–p95 %s–%s, range %s–%s); %d slips (drop > 0.01 "
+            "within 0.05 t0), median drop %s, largest %s, median recurrence %s t0; K background "
+            "%s, slip peaks over it: median %s×, largest %s×"
+            % (g["t_from"], g["t_to"], f(g["mu_mean"], "%.3f"), f(g["mu_p5"], "%.3f"),
+               f(g["mu_p95"], "%.3f"), f(g["mu_min"], "%.3f"), f(g["mu_max"], "%.3f"),
+               g["slip_count"], f(g["slip_drop_median"]), f(g["slip_drop_max"]),
+               f(g["slip_recurrence_median"]), f(g["k_background"]), f(g["k_jump_median"]),
+               f(g["k_jump_max"])))
+    paper = g.get("paper")
+    if paper:
+        ours += ("<br>paper: %s, μ %.1f–%.1f, K: %s"
+                 % (paper["regime"], paper["mu_range"][0], paper["mu_range"][1],
+                    html.escape(paper["k_jumps"])))
+    return ours
 
 
 def _weakening_cell(w):

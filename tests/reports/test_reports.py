@@ -287,6 +287,18 @@ class FullCampaign(unittest.TestCase):
         self.assertIn("Runs by kind and state", self.index)
 
 
+    def test_reference_regime_over_the_second_half_of_the_shear(self):
+        slide, stick = self.summary["regime"]["4"], self.summary["regime"]["40"]
+        for g in (slide, stick):
+            self.assertAlmostEqual(g["t_from"], 2.0, delta=0.01)  # the shear is [0, 4)
+        self.assertEqual(slide["slip_count"], 0)
+        self.assertTrue(0.2 < slide["mu_min"] < slide["mu_mean"] < slide["mu_max"] < 0.3)
+        self.assertEqual(stick["slip_count"], 1)  # the sawtooth's drop at t = 3
+        self.assertAlmostEqual(stick["slip_drop_max"], 0.2, delta=0.005)
+        self.assertGreater(stick["k_jump_max"], 100)  # a burst of 2 over a background of 1e-3
+        self.assertEqual(stick["paper"]["mu_range"], [0.1, 0.3])
+        self.assertIn("reference regime at 40 MPa", self.index)
+
     def test_weakening_threshold_against_twins(self):
         for p, paper in ((4.0, 5e-7), (40.0, 1e-6)):
             w = self.summary["weakening_threshold"]["%g" % p]

@@ -1,0 +1,69 @@
+"""The regime of a sheared layer from its mu(t) and K(t): the one definition of a slip.
+
+A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0): it starts at the
+local maximum of mu in the `within` before the drop and ends where mu stops falling; slips closer
+than `merge` (0.1 t0) are one. The K background is the median of K outside slips (from `within`
+before a slip to 0.3 t0 after it); a slip's jump is its peak K over that background.
+docs/regimes.md uses these numbers; scripts/regimes/analyze.py and bench/validate print them.
+"""
+
+import numpy as np
+
+DROP, WITHIN, MERGE, AFTER = 0.01, 0.05, 0.1, 0.3
+
+
+def slips(t, mu, drop=DROP, within=WITHIN, merge=MERGE):
+    """[(t_start, t_end)] of every slip in the samples (t ascending, roughly even)."""
+    t, mu = np.asarray(t, float), np.asarray(mu, float)
+    if len(t) < 2:
+        return []
+    w = max(1, int(round(within / float(np.median(np.diff(t))))))
+    events, i = [], 0
+    while i < len(t) - 1:
+        j = min(len(t) - 1, i + w)
+        k = i + int(np.argmin(mu[i:j + 1]))
+        if mu[i] - mu[k] > drop:
+            a0 = max(0, i - w)
+            start = a0 + int(np.argmax(mu[a0:i + 1]))
+            end = k
+            while end + 1 < len(t) and mu[end + 1] <= mu[end]:
+                end += 1
+            if events and t[start] - events[-1][1] < merge:
+                events[-1] = (events[-1][0], t[end])
+            else:
+                events.append((t[start], t[end]))
+            i = end + 1
+        else:
+            i += 1
+    return events
+
+
+def summary(t, mu, k, drop=DROP):
+    """mu statistics, slips and K jumps of one series, as the report's summary.json keys."""
+    t, mu, k = np.asarray(t, float), np.asarray(mu, float), np.asarray(k, float)
+    events = slips(t, mu, drop)
+    in_slip = np.zeros(len(t), bool)
+    drops, peaks = [], []
+    for t0, t1 in events:
+        sel = (t >= t0) & (t <= t1 + WITHIN)
+        in_slip |= (t >= t0 - WITHIN) & (t <= t1 + AFTER)
+        drops.append(float(mu[sel].max() - mu[sel].min()))
+        peaks.append(float(k[sel].max()))
+    background = float(np.median(k[~in_slip] if (~in_slip).any() else k))
+    jumps = [p / background for p in peaks] if background > 0 else []
+    starts = [e[0] for e in events]
+
+    def median(x):
+        return float(np.median(x)) if len(x) else float("nan")
+
+    return {"mu_mean": float(mu.mean()), "mu_p5": float(np.percentile(mu, 5)),
+            "mu_p95": float(np.percentile(mu, 95)), "mu_min": float(mu.min()),
+            "mu_max": float(mu.max()), "slip_count": len(events),
+            "slip_drop_median": median(drops),
+            "slip_drop_max": float(max(drops)) if drops else float("nan"),
+            "slip_recurrence_median": median(np.diff(starts)) if len(starts) > 1
+            else float("nan"),
+            "k_background": background, "k_jump_median": median(jumps),
+            "k_jump_max": float(max(jumps)) if jumps else float("nan"),
+            "slips": [{"t_start": float(a), "t_end": float(b), "drop": d, "k_peak": p}
+                      for (a, b), d, p in zip(events, drops, peaks)]}
