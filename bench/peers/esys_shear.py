@@ -1,7 +1,11 @@
 # ESyS-Particle side of the peer benchmark (bench/peers/README.md). Run by bench/peers/peers.py as
 #   mpirun -np W+1 esysparticle bench/peers/esys_shear.py      (W workers + the master rank)
-# with PEERS_ESYS_CONFIG naming a JSON file written by peers.py: the particle file, box, contact
-# constants, step count, the steps at which to save observables, where to write the result.
+# with PEERS_ESYS_CONFIG naming a JSON file written by peers.py (or bench/validate/validate.py):
+# the particle file, box, contact constants, step count, the steps at which to save observables,
+# where to write the result. Optional keys (bench/validate): "scaling" (ESyS's radius scaling of
+# the pair stiffnesses, its own default; false when absent), "mass" ("density": (4/3) pi r^3, the
+# default; "r3": ESyS's default for particles made without a mass), "ke_raw_steps" (steps at which every gouge particle's
+# kinetic energy is saved, one line per step).
 #
 # Tags: 1 + 4 * bin for gouge particles (bin = radius bin for the wall stiffness), 2 + 2^20 for
 # the fixed bottom layer, 3 + 2^20 for the moving top layer; the kind is tag & 3. ESyS sorts the
@@ -57,11 +61,13 @@ def radius_bin(r):
 # non-rotating set with its mass multiplied by HEAVY and the velocity V: over a run of 1e4 steps
 # the contact forces change its velocity by less than 1e-6 V, so it moves as a kinematic layer.
 HEAVY = 1e12
+scaling = bool(cfg.get("scaling", False))
 kind_of = {"gouge": GOUGE, "substrate_roughness": BOTTOM, "driver_roughness": TOP}
 spheres = []
 for pid, x, y, z, r, group in rows:
     kind = kind_of[group]
-    mass = 4.0 / 3.0 * math.pi * r ** 3 * (HEAVY if kind == TOP else 1.0)
+    volume = r ** 3 if cfg.get("mass", "density") == "r3" else 4.0 / 3.0 * math.pi * r ** 3
+    mass = volume * (HEAVY if kind == TOP else 1.0)
     tag = GOUGE + 4 * radius_bin(r) if kind == GOUGE else kind
     spheres.append(SimpleSphere(centre=Vec3(x % lx, y, z), radius=r, id=pid, tag=tag, mass=mass))
 sim.createParticles(spheres)  # one bulk transfer: createParticle costs a broadcast per particle
@@ -72,21 +78,22 @@ friction = [("gg", GOUGE, GOUGE, cfg["mu_gouge"]), ("gb", GOUGE, BOTTOM, cfg["mu
 for name, a, b, mu in friction:
     sim.createInteractionGroupTagged(
         RotFrictionPrms(name=name, normalK=kn, dynamicMu=mu, staticMu=mu, shearK=ks,
-                        scaling=False), a, KIND, b, KIND)
+                        scaling=scaling), a, KIND, b, KIND)
 elastic = [("bb", BOTTOM, BOTTOM), ("tt", TOP, TOP), ("bt", BOTTOM, TOP)]
 for name, a, b in elastic:
-    sim.createInteractionGroupTagged(NRotElasticPrms(name=name, normalK=k_block, scaling=False),
+    sim.createInteractionGroupTagged(NRotElasticPrms(name=name, normalK=k_block, scaling=scaling),
                                      a, KIND, b, KIND)
 
 # ESyS scales a wall contact's stiffness by pi * r (always, in 3D): one wall group per radius bin
 # with normalK = K / (pi * r_bin) gives every gouge particle the literal K within half a bin.
+# With "scaling" the wall keeps ESyS's own pi r K, as a script using its defaults gets.
 sim.createWall(name="zlo", posn=Vec3(0.0, 0.0, 0.0), normal=Vec3(0.0, 0.0, 1.0))
 sim.createWall(name="zhi", posn=Vec3(0.0, 0.0, lz), normal=Vec3(0.0, 0.0, -1.0))
 for b in range(bins):
     r_bin = rlo + (b + 0.5) * (rhi - rlo) / bins
     for wall in ("zlo", "zhi"):
         prms = NRotElasticWallPrms(name="%s%d" % (wall, b), wallName=wall,
-                                   normalK=cfg["k_wall"] / (math.pi * r_bin))
+                                   normalK=cfg["k_wall"] / (1.0 if scaling else math.pi * r_bin))
         sim.createInteractionGroupTagged(prms, GOUGE + 4 * b, LAYER_BIT - 1)
 
 sim.setParticleNonDynamic(BOTTOM)  # fixed: ESyS does not integrate it
@@ -116,10 +123,15 @@ sim.createFieldSaver(TaggedParticleVectorFieldSaverPrms(
 sim.createFieldSaver(TaggedParticleScalarFieldSaverPrms(
     fieldName="e_kin", fileName=path("ke_gouge"), fileFormat="SUM", tag=GOUGE, mask=KIND,
     **saver_range(cfg["velocity_steps"])))
-for name, _, _, _ in friction:  # touching pairs with a gouge particle
-    sim.createFieldSaver(InteractionScalarFieldSaverPrms(
-        interactionName=name, fieldName="count", fileName=path("count_" + name), fileFormat="SUM",
-        **saver_range(cfg["force_steps"])))
+for name, _, _, _ in friction:  # touching pairs with a gouge particle; slipping, sticking
+    for field in ("count", "slipping", "sticking"):
+        sim.createFieldSaver(InteractionScalarFieldSaverPrms(
+            interactionName=name, fieldName=field, fileName=path("%s_%s" % (field, name)),
+            fileFormat="SUM", **saver_range(cfg["force_steps"])))
+if cfg.get("ke_raw_steps"):
+    sim.createFieldSaver(TaggedParticleScalarFieldSaverPrms(
+        fieldName="e_kin", fileName=path("ke_raw"), fileFormat="RAW_SERIES", tag=GOUGE,
+        mask=KIND, **saver_range(cfg["ke_raw_steps"])))
 
 sim.runTimeStep()  # step 1 includes ESyS's first full neighbour search: not timed
 start = time.perf_counter()

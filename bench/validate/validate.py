@@ -1,0 +1,465 @@
+"""Cross-code shear check: gouge against ESyS-Particle on one sheared layer (issue 13).
+
+Run through bench/validate/run; what is compared and how to read it: bench/validate/README.md.
+The layer is the paper scene at Lx = 24 consolidated by gouge at 40 MPa (the peer benchmark's base
+tile, bench/peers). Two modes:
+  volume: its HCP sheets and bonds dropped, the two roughness layers kinematic; the top layer
+          moves at V in X, nothing moves in Y (constant volume);
+  load:   the whole layer, both blocks bonded; the driver's outer HCP sheet moves at V in X under
+          a constant normal force (gouge: its massless servo; ESyS-Particle: a bonded wall placed
+          by applyForceToWall), the substrate's outer sheet fixed.
+Each code shears it long enough to reach a steady state; the statistics of the second half are
+compared, with error bars from block averages and from a repeat whose packing differs from the
+first by one gouge particle moved 1e-12 L0.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "bench", "peers"))
+import peers  # noqa: E402  (the packing, the gouge scene, the MPI launch, the ESyS driver)
+sys.path.insert(0, os.path.join(ROOT, "reports"))
+import regime  # noqa: E402  (the one definition of a slip)
+
+NUDGE_DX = 1e-12  # L0: a round-off-size change of one gouge particle's X
+BLOCKS = 5  # block averages over the second half
+TOP_CONTRIBUTIONS = 3  # K background also reported without this many largest particle shares
+
+# The conventions each code can run with. "literal": the paper's constants as numbers (gouge's
+# default). "esys-default": what an ESyS-Particle script gets when it leaves the defaults alone:
+# pair stiffness K (ri + rj) / 4, wall pi r K, mass r^3 (gouge: stiffness_scaling "radius",
+# density 3 / (4 pi)).
+CONVENTIONS = ("literal", "esys-default")
+CODES = ("gouge", "esys")
+
+
+def log(msg):
+    print("[validate] " + msg, file=sys.stderr, flush=True)
+
+
+def nudged_packing(meta, workdir):
+    """The packing file with its first gouge particle moved NUDGE_DX along X."""
+    path = os.path.join(workdir, "pack_nudged.txt")
+    with open(meta["file"]) as f, open(path + ".tmp", "w") as g:
+        done = False
+        for line in f:
+            t = line.split()
+            if not done and t and not line.startswith("#") and t[5] == "gouge":
+                t[1] = "%.17g" % (float(t[1]) + NUDGE_DX)
+                line = " ".join(t) + "\n"
+                done = True
+            g.write(line)
+    os.replace(path + ".tmp", path)
+    return dict(meta, file=path)
+
+
+def layer_gap(meta):
+    """Mean gouge thickness: lowest top-layer centre minus highest bottom-layer centre."""
+    rows = peers.read_particle_file(meta["file"])
+    top = [r[2] - r[4] for r in rows if r[5] == "driver_roughness"]
+    bottom = [r[2] + r[4] for r in rows if r[5] == "substrate_roughness"]
+    gouge = [r[4] for r in rows if r[5] == "gouge"]
+    return np.percentile(top, 10) - np.percentile(bottom, 90), 2.0 * float(np.mean(gouge))
+
+
+def run_gouge(args, meta, convention, phases, every, out_dir):
+    (v, steps), = phases
+    scene = peers.gouge_scene(meta, peers.DT, every)
+    scene["boundary_sets"][1]["x"]["velocity"] = v
+    if convention == "esys-default":
+        scene["stiffness_scaling"] = "radius"
+        scene["density"] = 3.0 / (4.0 * math.pi)
+    path = os.path.join(out_dir, "scene.json")
+    json.dump(scene, open(path, "w"), indent=1)
+    out = os.path.join(out_dir, "run.h5")
+    peers.run_cmd([args.dem, "run", path, "--out", out, "--steps", str(steps), "--threads", "1"],
+                  log_path=os.path.join(out_dir, "log.txt"))
+    s, area, ke = read_gouge_run(out)
+    series = {"step": s["step"], "fx": -s["shear_stress"] * area, "fy": s["normal_stress"] * area,
+              "ke": s["kinetic_energy"], "slipping": s["slipping"], "sticking": s["sticking"]}
+    os.remove(out)
+    return series, ke
+
+
+def read_gouge_run(path):
+    """A gouge run file's series, stress area and its gouge particles' final kinetic energies
+    (largest first)."""
+    with h5py.File(path, "r") as f:
+        s = {k: f["series/" + k][:] for k in ("step", "shear_stress", "normal_stress",
+                                             "kinetic_energy", "slipping", "sticking",
+                                             "thickness")}
+        area = float(f["run/area"][0])
+        group = f["state/group"][:]
+        v = f["state/velocity"][:]
+        w = f["state/angular_velocity"][:]
+        r = f["state/radius"][:]
+        m = f["state/mass"][:]
+    ke = 0.5 * m * np.einsum("ij,ij->i", v, v) + 0.2 * m * r ** 2 * np.einsum("ij,ij->i", w, w)
+    return s, area, np.sort(ke[group == 0])[::-1]  # group 0: gouge; I = (2/5) m r^2
+
+
+def run_esys(args, meta, convention, phases, every, out_dir):
+    (v, steps), = phases
+    samples = list(range(0, steps + 1, every))
+    shift = 1  # ESyS reports step s's forces at its step s + 1 (bench/peers/peers.py)
+    cfg = {"particles": os.path.abspath(meta["file"]), "lx": meta["lx"], "lz": meta["lz"],
+           "dt": peers.DT, "steps": steps + shift, "workers": peers.ESYS_MIN_WORKERS,
+           "skin": peers.SKIN, "kn": peers.KN, "ks": peers.KS, "k_block": peers.K_BLOCK,
+           "k_wall": peers.K_WALL, "mu_gouge": peers.MU_GOUGE, "mu_block": peers.MU_BLOCK,
+           "v_top": v, "wall_bins": peers.ESYS_WALL_BINS, "gouge_rmin": peers.GOUGE_R[0],
+           "gouge_rmax": peers.GOUGE_R[1], "force_steps": [t + shift for t in samples],
+           "velocity_steps": samples, "ke_raw_steps": [steps - every, steps],
+           "scaling": convention == "esys-default",
+           "mass": "r3" if convention == "esys-default" else "density",
+           "out_dir": os.path.abspath(out_dir)}
+    path = os.path.join(out_dir, "config.json")
+    json.dump(cfg, open(path, "w"), indent=1)
+    env = dict(os.environ, PEERS_ESYS_CONFIG=os.path.abspath(path))
+    peers.run_cmd(peers.mpirun(peers.ESYS_MIN_WORKERS + 1, oversubscribe=True) +
+                  ["esysparticle", os.path.join(ROOT, "bench", "peers", "esys_shear.py")],
+                  cwd=out_dir, env=env, log_path=os.path.join(out_dir, "log.txt"))
+    res = json.load(open(os.path.join(out_dir, "result.json")))
+    if res["particles"] != meta["particles"]:
+        raise RuntimeError("ESyS-Particle lost particles: %d of %d left" %
+                           (res["particles"], meta["particles"]))
+
+    def column(name):
+        return np.array([list(map(float, l.split())) for l in open(res["fields"][name])
+                         if l.strip()])
+
+    def total(field):
+        return sum(column(n)[:, 0] for n in res["fields"] if n.startswith(field + "_"))
+
+    force = column("force_top")
+    n = min(len(force), len(samples))
+    series = {"step": np.array(samples[:n], dtype=float), "fx": force[:n, 0],
+              "fy": force[:n, 1], "ke": column("ke_gouge")[:n, 0],
+              "slipping": total("slipping")[:n], "sticking": total("sticking")[:n]}
+    # RAW_SERIES: one line per saved step, one value per gouge particle; the last is step `steps`
+    lines = [l for l in open(res["fields"]["ke_raw"]) if l.strip()]
+    ke = np.array([float(v) for v in lines[-1].split()])
+    return series, np.sort(ke)[::-1]
+
+# ---------------------------------------------------------------------------------------------
+# Constant normal load: the whole bonded layer of the base tile.
+
+SIGMA_N = 6000.0  # 40 MPa
+K_DRIVE_BOND = 1e10 / math.pi  # ESyS's wall bond is pi r K: 1e10 per HCP particle, near rigid
+ESYS_SERVO_EVERY = 1  # steps between two placements of ESyS's driving wall
+
+
+def load_packing(base, workdir, name):
+    """The base tile as a particle file with every group, plus its bonds and outer sheets."""
+    with h5py.File(base, "r") as f:
+        ids = f["state/id"][:]
+        x = f["state/position"][:]
+        r = f["state/radius"][:]
+        group = f["state/group"][:]
+        lx = float(f["run/lx"][0])
+        bonds = np.stack([f["bonds/i"][:], f["bonds/j"][:]], axis=1)
+        names = json.loads(bytes(f["boundary/names"][:]).decode())
+        sets = {n: [int(i) for i in f["boundary/%d/members" % k][:]] for k, n in enumerate(names)}
+        walls = f["forcefield/walls"][:]
+    zs = sorted(w[1] for w in walls if int(w[0]) == 2)
+    group_names = ("gouge", "substrate_hcp", "substrate_roughness", "driver_hcp",
+                   "driver_roughness")
+    path = os.path.join(workdir, name + ".txt")
+    with open(path + ".tmp", "w") as out:
+        out.write("# the base tile, every group: id x y z radius group\n")
+        for k in range(len(ids)):
+            out.write("%d %.17g %.17g %.17g %.17g %s\n" % (ids[k], x[k, 0] % lx, x[k, 1],
+                                                           x[k, 2], r[k], group_names[group[k]]))
+    os.replace(path + ".tmp", path)
+    return {"file": path, "base": base, "lx": lx, "lz": zs[1] - zs[0], "particles": len(ids),
+            "gouge": int(np.sum(group == 0)), "bonds": bonds.tolist(),
+            "substrate_outer": sets["substrate_outer"], "driver_outer": sets["driver_outer"],
+            "rmin": float(r.min()), "rmax": float(r.max())}
+
+
+def loaded_gouge(base):
+    """Id of the gouge particle carrying the largest force in the base state (gouge's
+    "loaded_gouge" nudge target, in contact by construction)."""
+    with h5py.File(base, "r") as f:
+        group, force, ids = f["state/group"][:], f["state/force"][:], f["state/id"][:]
+    norm = np.where(group == 0, np.linalg.norm(force, axis=1), -1.0)
+    return int(ids[int(np.argmax(norm))])
+
+
+def nudged_layer(meta, workdir):
+    """The layer with one loaded gouge particle moved NUDGE_DX along X: ESyS reads it from the
+    particle file, gouge gets the same move as a drive-patch nudge."""
+    pid = loaded_gouge(meta["base"])
+    path = os.path.join(workdir, "layer_nudged.txt")
+    with open(meta["file"]) as f, open(path + ".tmp", "w") as g:
+        for line in f:
+            t = line.split()
+            if t and not line.startswith("#") and int(t[0]) == pid:
+                t[1] = "%.17g" % (float(t[1]) + NUDGE_DX)
+                line = " ".join(t) + "\n"
+            g.write(line)
+    os.replace(path + ".tmp", path)
+    return dict(meta, file=path, nudge={"particle": pid, "dx": NUDGE_DX})
+
+
+def shear_patch(v, ramp):
+    patch = json.load(open(os.path.join(ROOT, "campaigns", "scenes", "shear_40MPa.json")))
+    patch["description"] = "cross-code check: constant load, V = %g" % v
+    for bset in patch["boundary_sets"]:
+        if bset["name"] == "driver_outer":
+            bset["x"] = {"velocity": v, "ramp_time": ramp}
+    return patch
+
+
+def run_gouge_load(args, meta, convention, phases, every, out_dir):
+    """One restart per phase, each from the previous one's run file."""
+    start = meta["base"]
+    for k, (v, steps) in enumerate(phases):
+        patch = os.path.join(out_dir, "patch%d.json" % k)
+        body = shear_patch(v, args.ramp)
+        if k == 0 and "nudge" in meta:
+            body["nudge"] = meta["nudge"]
+        json.dump(body, open(patch, "w"), indent=1)
+        out = os.path.join(out_dir, "run%d.h5" % k)
+        peers.run_cmd([args.dem, "run", "--restart", start, "--drive", patch, "--out", out,
+                       "--steps", str(steps), "--threads", "1"],
+                      log_path=os.path.join(out_dir, "log%d.txt" % k))
+        if start != meta["base"]:
+            os.remove(start)
+        start = out
+    s, area, ke = read_gouge_run(start)  # its series continues the base's and every phase's
+    with h5py.File(meta["base"], "r") as f:
+        step = s["step"] - float(f["run/step"][0])
+    keep = step > 0  # every `every` steps: the base scene's sample_every (main())
+    series = {"step": step[keep], "fx": -s["shear_stress"][keep] * area,
+              "fy": s["normal_stress"][keep] * area, "ke": s["kinetic_energy"][keep],
+              "slipping": s["slipping"][keep], "sticking": s["sticking"][keep],
+              "thickness": s["thickness"][keep]}
+    os.remove(start)
+    return series, ke
+
+
+def run_esys_load(args, meta, convention, phases, every, out_dir):
+    if convention != "literal":
+        raise RuntimeError("the constant-load check runs the literal convention only")
+    area = meta["lx"] * meta["lz"]
+    cfg = {"particles": meta["file"], "lx": meta["lx"], "lz": meta["lz"], "dt": peers.DT,
+           "steps": sum(n for _, n in phases), "workers": peers.ESYS_MIN_WORKERS,
+           "skin": peers.SKIN,
+           "kn": peers.KN, "ks": peers.KS, "k_block": peers.K_BLOCK, "k_bond": peers.K_BLOCK,
+           "k_wall": peers.K_WALL, "k_drive_bond": K_DRIVE_BOND, "mu_gouge": peers.MU_GOUGE,
+           "mu_block": peers.MU_BLOCK, "wall_bins": 200, "rmin": meta["rmin"] - 1e-9,
+           "rmax": meta["rmax"] + 1e-9, "bonds": meta["bonds"],
+           "substrate_outer": meta["substrate_outer"], "driver_outer": meta["driver_outer"],
+           "normal_force": SIGMA_N * area, "ramp_time": args.ramp,
+           "servo_every": ESYS_SERVO_EVERY,
+           "phases": [{"v": v, "steps": n} for v, n in phases],
+           "sample_every": every, "out_dir": os.path.abspath(out_dir)}
+    path = os.path.join(out_dir, "config.json")
+    json.dump(cfg, open(path, "w"))
+    env = dict(os.environ, VALIDATE_ESYS_CONFIG=os.path.abspath(path))
+    peers.run_cmd(peers.mpirun(peers.ESYS_MIN_WORKERS + 1, oversubscribe=True) +
+                  ["esysparticle", os.path.join(HERE, "esys_layer.py")],
+                  cwd=out_dir, env=env, log_path=os.path.join(out_dir, "log.txt"))
+    wall = json.load(open(os.path.join(out_dir, "wall.json")))
+    if wall["particles"] != meta["particles"]:
+        raise RuntimeError("ESyS-Particle lost particles: %d of %d left" %
+                           (wall["particles"], meta["particles"]))
+    rows = np.array(wall["rows"])
+
+    def column(name):
+        return np.array([float(l.split()[0]) for l in open(os.path.join(out_dir, name))
+                         if l.strip()])
+
+    n = len(rows)
+    slipping = sum(column("slipping_%s.dat" % g)[:n] for g in ("gg", "gs", "gd"))
+    sticking = sum(column("sticking_%s.dat" % g)[:n] for g in ("gg", "gs", "gd"))
+    y_sub = np.mean([r[2] for r in peers.read_particle_file(meta["file"])
+                     if r[0] in set(meta["substrate_outer"])])
+    # The wall's force (signed: +x while it drags the sheet forward) is what the layer resists
+    # with; fx is the force on the sheet, as gouge reports it.
+    series = {"step": rows[:, 0], "fx": -rows[:, 1], "fy": np.abs(rows[:, 2]),
+              "ke": column("ke_gouge.dat")[:n], "slipping": slipping, "sticking": sticking,
+              "thickness": rows[:, 5] - y_sub}
+    return series, np.array([])
+
+
+def statistics(series, ke_final, gouge_count, area, first, last):
+    """Statistics over the second half of the samples in steps (first, last], block-average
+    error bars."""
+    rows = np.nonzero((series["step"] > first) & (series["step"] <= last))[0]
+    half = rows[len(rows) // 2:]
+    mu = -series["fx"][half] / series["fy"][half]
+    sigma = series["fy"][half] / area
+    ke = series["ke"][half]
+    contacts = (series["slipping"] + series["sticking"])[half]
+    rs = series["slipping"][half] / np.maximum(series["sticking"][half], 1)
+
+    def block(x):
+        blocks = np.array_split(x, BLOCKS)
+        means = np.array([b.mean() for b in blocks])
+        return float(x.mean()), float(means.std(ddof=1) / math.sqrt(BLOCKS)), means
+
+    out = {}
+    fields = [("mu", mu), ("sigma_n", sigma), ("ke", ke), ("z", 2.0 * contacts / gouge_count),
+              ("rs", rs)]
+    if "thickness" in series:
+        fields.append(("thickness", series["thickness"][half]))
+    for name, x in fields:
+        mean, err, means = block(x)
+        t = np.arange(len(x), dtype=float)
+        slope = float(np.polyfit(t, x, 1)[0]) * len(x)  # change over the half, from a fit
+        out[name] = {"mean": mean, "err": err, "p5": float(np.percentile(x, 5)),
+                     "p95": float(np.percentile(x, 95)), "trend": slope,
+                     "blocks": [float(b) for b in means]}
+    out["ke"]["median"] = float(np.median(ke))
+    tot = float(ke_final.sum()) if len(ke_final) else float("nan")
+    top = float(ke_final[:TOP_CONTRIBUTIONS].sum()) if len(ke_final) else float("nan")
+    out["ke_final"] = {"total": tot, "without_top": tot - top,
+                       "top_share": top / tot if tot > 0 else float("nan")}
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--mode", choices=("volume", "load"), default="volume",
+                    help="constant volume (kinematic roughness layers) or constant normal load "
+                         "(the whole bonded layer); default volume")
+    ap.add_argument("--v", type=float, default=0.2, help="top-layer speed, L0/t0 (default 0.2)")
+    ap.add_argument("--ramp", type=float, default=0.1,
+                    help="load mode: time over which V is reached, t0 (default 0.1)")
+    ap.add_argument("--time", type=float, default=10.0, help="shear time, t0 (default 10)")
+    ap.add_argument("--then-v", type=float, default=0.004,
+                    help="load mode: speed of a second phase, L0/t0 (default 0.004, the paper's)")
+    ap.add_argument("--then-time", type=float, default=0.0,
+                    help="load mode: length of the second phase, t0 (default 0: none)")
+    ap.add_argument("--sample-every", type=int, default=500, help="steps between samples")
+    ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys")
+    ap.add_argument("--conventions", default="literal",
+                    help="subset of %s (default literal)" % ",".join(CONVENTIONS))
+    ap.add_argument("--repeats", type=int, default=2,
+                    help="runs per code and convention: the packing, then nudged (default 2)")
+    ap.add_argument("--workdir", default=os.path.join(ROOT, "build", "validate"))
+    ap.add_argument("--dem", default=os.path.join(ROOT, "build", "bin", "dem"))
+    args = ap.parse_args()
+    codes = args.codes.split(",")
+    conventions = args.conventions.split(",")
+    for name, got, allowed in (("--codes", codes, CODES), ("--conventions", conventions,
+                                                           CONVENTIONS)):
+        bad = [c for c in got if c not in allowed]
+        if bad:
+            ap.error("%s: unknown %s (choose from %s)" % (name, ",".join(bad), ",".join(allowed)))
+    if args.v <= 0 or args.time <= 0 or args.sample_every < 1 or args.repeats not in (1, 2):
+        ap.error("--v and --time must be > 0, --sample-every >= 1, --repeats 1 or 2")
+    if args.then_time and (args.mode != "load" or args.then_v <= 0 or args.then_time < 0):
+        ap.error("--then-time is for --mode load, with --then-v > 0")
+    args.workdir = os.path.abspath(args.workdir)
+    args.dem = os.path.abspath(args.dem)
+    os.makedirs(args.workdir, exist_ok=True)
+
+    pargs = argparse.Namespace(workdir=args.workdir, dem=args.dem, base=None)
+    meta = peers.make_packing(pargs, 2000)
+    gap, dbar = layer_gap(meta)
+    if args.mode == "volume":
+        packings = [meta, nudged_packing(meta, args.workdir)][:args.repeats]
+        runner = {"gouge": run_gouge, "esys": run_esys}
+    else:
+        if conventions != ["literal"]:
+            ap.error("--mode load runs --conventions literal only")
+        base = peers.base_packing(pargs)
+        packings = [load_packing(base, args.workdir, "layer")]
+        if args.repeats > 1:
+            packings.append(nudged_layer(packings[0], args.workdir))
+        meta = packings[0]
+        runner = {"gouge": run_gouge_load, "esys": run_esys_load}
+        with h5py.File(base, "r") as f:  # a restart keeps its scene's sampling: ESyS matches it
+            args.sample_every = int(f["run/sample_every"][0])
+    phases = [(args.v, args.time)] + ([(args.then_v, args.then_time)] if args.then_time else [])
+    phases = [(v, int(round(t / peers.DT)) // args.sample_every * args.sample_every)
+              for v, t in phases]
+    area = meta["lx"] * meta["lz"]
+    results = {"mode": args.mode, "particles": meta["particles"], "gouge": meta["gouge"],
+               "lx": meta["lx"], "lz": meta["lz"], "gap": gap, "phases": [], "runs": []}
+    for v, n in phases:
+        inertial = v / gap * dbar / math.sqrt(SIGMA_N)
+        results["phases"].append({"v": v, "steps": n, "inertial_number_40MPa": inertial})
+        log("%d particles (%d gouge), gap %.2f: V = %g for %d steps (%.3g t0), inertial number "
+            "%.1e at 40 MPa" % (meta["particles"], meta["gouge"], gap, v, n, n * peers.DT,
+                                inertial))
+    for convention in conventions:
+        for code in codes:
+            for k, pack in enumerate(packings):
+                tag = "%s_%s_%s" % (code, convention, "nudged" if k else "base")
+                results["runs"].append(one_run(args, runner[code], tag, pack, convention,
+                                               phases, area))
+    path = os.path.join(args.workdir, "results.json")
+    json.dump(results, open(path + ".tmp", "w"), indent=1)
+    os.replace(path + ".tmp", path)
+    print_table(results)
+    log("wrote " + path)
+
+
+def one_run(args, runner, tag, pack, convention, phases, area):
+    """One code on one packing through every phase; its statistics per phase (kept on disk)."""
+    out_dir = os.path.join(args.workdir, tag)
+    os.makedirs(out_dir, exist_ok=True)
+    done = os.path.join(out_dir, "stats.json")
+    if os.path.exists(done):
+        log("%s: done before, reusing %s" % (tag, done))
+        return json.load(open(done))
+    log("%s: running" % tag)
+    series, ke_final = runner(args, pack, convention, phases, args.sample_every, out_dir)
+    code, _, _ = tag.partition("_")
+    row = {"code": code, "convention": convention, "repeat": int(tag.endswith("nudged")),
+           "phases": []}
+    first = 0
+    for p, (v, n) in enumerate(phases):
+        last = first + n
+        stats = statistics(series, ke_final if p == len(phases) - 1 else np.array([]),
+                           pack["gouge"], area, first, last)
+        sel = (series["step"] > first) & (series["step"] <= last)
+        t, mu = series["step"][sel] * peers.DT, -series["fx"][sel] / series["fy"][sel]
+        stats["regime"] = regime.summary(t, mu, series["ke"][sel])
+        row["phases"].append({"v": v, "steps": n, "stats": stats})
+        s = stats
+        log("%s, V = %g: mu %.4f +- %.4f (p5-p95 %.3f-%.3f), sigma_n %.0f, K median %.3g, "
+            "Z %.2f, %d slips over the phase" % (
+                tag, v, s["mu"]["mean"], s["mu"]["err"], s["mu"]["p5"], s["mu"]["p95"],
+                s["sigma_n"]["mean"], s["ke"]["median"], s["z"]["mean"],
+                s["regime"]["slip_count"]))
+        first = last
+    np.savez_compressed(os.path.join(out_dir, "series.npz"), **series)
+    json.dump(row, open(done + ".tmp", "w"), indent=1)
+    os.replace(done + ".tmp", done)
+    return row
+
+
+def print_table(results):
+    print("second half of each phase; ± is the standard error of %d block means" % BLOCKS)
+    print("| code | convention | run | V | mu mean | mu p5-p95 | sigma_n | thickness | K median | "
+          "K final (without top %d) | Z | R_s | slips (median drop) |" % TOP_CONTRIBUTIONS)
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in results["runs"]:
+        for phase in row["phases"]:
+            s = phase["stats"]
+            thick = s.get("thickness")
+            print("| %s | %s | %s | %g | %.4f ± %.4f | %.3f–%.3f | %.0f ± %.0f | %s | %.3g | "
+                  "%.3g (%.3g) | %.2f | %.3f | %d (%.3f) |" % (
+                      row["code"], row["convention"], "nudged" if row["repeat"] else "base",
+                      phase["v"], s["mu"]["mean"], s["mu"]["err"], s["mu"]["p5"],
+                      s["mu"]["p95"], s["sigma_n"]["mean"], s["sigma_n"]["err"],
+                      "%.4f ± %.4f" % (thick["mean"], thick["err"]) if thick else "–",
+                      s["ke"]["median"], s["ke_final"]["total"], s["ke_final"]["without_top"],
+                      s["z"]["mean"], s["rs"]["mean"], s["regime"]["slip_count"],
+                      s["regime"]["slip_drop_median"]))
+
+
+if __name__ == "__main__":
+    main()
