@@ -4,8 +4,8 @@
 # the particle file, box, contact constants, step count, the steps at which to save observables,
 # where to write the result. Optional keys (bench/validate): "scaling" (ESyS's radius scaling of
 # the pair stiffnesses, its own default; false when absent), "mass" ("density": (4/3) pi r^3, the
-# default; "r3": ESyS's default for particles made without a mass), "ke_raw_steps" (steps at which every gouge particle's
-# kinetic energy is saved, one line per step).
+# default; "r3": ESyS's default for particles made without a mass), "ke_raw_steps" (steps at
+# which every gouge particle's kinetic energy is saved, one line per step).
 #
 # Tags: 1 + 4 * bin for gouge particles (bin = radius bin for the wall stiffness), 2 + 2^20 for
 # the fixed bottom layer, 3 + 2^20 for the moving top layer; the kind is tag & 3. ESyS sorts the

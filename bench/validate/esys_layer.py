@@ -9,8 +9,9 @@
 # elastic (NRotElasticPrms, the bonded pairs excluded), gouge contacts RotFrictionPrms, Z walls
 # NRotElasticWallPrms. The substrate's outer sheet is non-dynamic. The driver's outer sheet is
 # bonded to a wall (NRotBondedWallPrms: a 3D spring pi r K from each particle to the wall) that
-# moves in X (moveWallBy each step: phases of speed V, each ramped from 0 as gouge ramps) and is placed each step by applyForceToWall, ESyS's
-# quasi-static servo: the wall moves until the springs carry the target normal force.
+# moves in X (moveWallBy each step: phases of speed V, cosine ramps between them) and is placed
+# each step by applyForceToWall, ESyS's quasi-static servo: the wall moves until the springs carry
+# the target normal force.
 #
 # Tags: gouge 1 + 4 bin; block particles 2^20 + kind + 4 bin (kind 2 substrate, 3 driver), plus
 # 2^21 for an outer sheet. bin is a radius bin for the literal wall stiffness. ESyS sorts a pair's
