@@ -247,8 +247,6 @@ def run_gouge_load(args, meta, convention, phases, every, out_dir):
 
 
 def run_esys_load(args, meta, convention, phases, every, out_dir):
-    if convention != "literal":
-        raise RuntimeError("the constant-load check runs the literal convention only")
     area = meta["lx"] * meta["lz"]
     cfg = {"particles": meta["file"], "lx": meta["lx"], "lz": meta["lz"], "dt": peers.DT,
            "steps": sum(n for _, n in phases), "workers": peers.ESYS_MIN_WORKERS,
@@ -384,6 +382,11 @@ def main():
     phases = [(args.v, args.time)] + ([(args.then_v, args.then_time)] if args.then_time else [])
     phases = [(v, int(round(t / peers.DT)) // args.sample_every * args.sample_every)
               for v, t in phases]
+    for v, n in phases:  # the second half must hold every block twice over
+        if n // args.sample_every < 4 * BLOCKS:
+            ap.error("a phase of %d steps holds %d samples (one every %d steps): at least %d are "
+                     "needed; lengthen --time/--then-time" % (n, n // args.sample_every,
+                                                              args.sample_every, 4 * BLOCKS))
     area = meta["lx"] * meta["lz"]
     results = {"mode": args.mode, "particles": meta["particles"], "gouge": meta["gouge"],
                "lx": meta["lx"], "lz": meta["lz"], "gap": gap, "phases": [], "runs": []}
@@ -396,8 +399,7 @@ def main():
     for convention in conventions:
         for code in codes:
             for k, pack in enumerate(packings):
-                tag = "%s_%s_%s" % (code, convention, "nudged" if k else "base")
-                results["runs"].append(one_run(args, runner[code], tag, pack, convention,
+                results["runs"].append(one_run(args, code, runner[code], k, pack, convention,
                                                phases, area))
     path = os.path.join(args.workdir, "results.json")
     json.dump(results, open(path + ".tmp", "w"), indent=1)
@@ -406,8 +408,10 @@ def main():
     log("wrote " + path)
 
 
-def one_run(args, runner, tag, pack, convention, phases, area):
-    """One code on one packing through every phase; its statistics per phase (kept on disk)."""
+def one_run(args, code, runner, repeat, pack, convention, phases, area):
+    """One code on one packing (repeat 0: as consolidated, 1: nudged) through every phase; its
+    statistics per phase (kept on disk)."""
+    tag = "%s_%s_%s" % (code, convention, "nudged" if repeat else "base")
     out_dir = os.path.join(args.workdir, tag)
     os.makedirs(out_dir, exist_ok=True)
     done = os.path.join(out_dir, "stats.json")
@@ -416,8 +420,7 @@ def one_run(args, runner, tag, pack, convention, phases, area):
         return json.load(open(done))
     log("%s: running" % tag)
     series, ke_final = runner(args, pack, convention, phases, args.sample_every, out_dir)
-    code, _, _ = tag.partition("_")
-    row = {"code": code, "convention": convention, "repeat": int(tag.endswith("nudged")),
+    row = {"code": code, "convention": convention, "repeat": repeat,
            "phases": []}
     first = 0
     for p, (v, n) in enumerate(phases):
