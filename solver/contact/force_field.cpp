@@ -54,13 +54,17 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
     return {first_at(me), first_at(me + 1)};
 }
 
-// Pairs are evaluated in batches: gather a batch's inputs into component arrays, evaluate the
-// contact law on all of them in one SIMD loop (branch-free: apart pairs are computed and masked),
-// then scatter the results. Each pair's arithmetic is the same whichever batch or lane it lands
-// in, and owners sum their pairs in pair order, so results do not depend on the batching.
+// Pairs are evaluated in batches: select the touching pairs of a batch, gather their inputs into
+// component arrays, evaluate the contact law on all of them in one SIMD loop (branch-free), then
+// scatter the results. Each pair's arithmetic is the same whichever batch or lane it lands in,
+// and every sum runs in pair order, so results do not depend on the batching. An open pair (about
+// a third of the list) costs only its distance test: it exerts nothing, and its history and
+// partner share were zeroed when it opened.
 constexpr int batch = 64;
 
 struct PairBatch {
+    int count = 0;               // touching pairs in this batch
+    alignas(64) Index k[batch];  // their pair indices, ascending
     // inputs
     alignas(64) double dx[batch], dy[batch], dz[batch], ri[batch], rj[batch];
     alignas(64) double vx[batch], vy[batch], vz[batch];  // v_i - v_j
@@ -76,21 +80,56 @@ struct PairBatch {
 
 // (The batch stages stay out of line so that a profile can tell them apart; one call per 64
 // pairs costs nothing.)
-[[gnu::noinline]] void
-gather_batch(const Particles& p,
-             const std::array<HookeCundallStrack, kind_count * kind_count>& material,
-             const PairList& pairs, Index k0, int count, PairBatch& b) {
+
+// The distance test of pairs [k0, k0 + count): the touching ones go into the batch (their
+// separation and radii with them), the open ones are marked apart. A pair that was touching at
+// the previous evaluation (or may have been: `unknown`) and is open now has its history and
+// partner share zeroed; that is rare, so the branch predicts well.
+[[gnu::noinline]] void select_touching(const Particles& p, PairList& pairs, Index k0, int count,
+                                       PairBatch& b, ForceWorkspace& ws) {
     const double* x = p.x.data();
-    const double* v = p.v.data();
-    const double* w = p.w.data();
+    int n = 0;
     for (int q = 0; q < count; ++q) {
         const Index k = k0 + q;
         const Index i = pairs.owner[k], j = pairs.partner[k];
-        b.dx[q] = x[3 * j] - x[3 * i] + pairs.shift_x[k];
-        b.dy[q] = x[3 * j + 1] - x[3 * i + 1];
-        b.dz[q] = x[3 * j + 2] - x[3 * i + 2];
-        b.ri[q] = p.radius[i];
-        b.rj[q] = p.radius[j];
+        const double dx = x[3 * j] - x[3 * i] + pairs.shift_x[k];
+        const double dy = x[3 * j + 1] - x[3 * i + 1];
+        const double dz = x[3 * j + 2] - x[3 * i + 2];
+        const double ri = p.radius[i], rj = p.radius[j];
+        const double sum = ri + rj;
+        const bool touching = dx * dx + dy * dy + dz * dz < sum * sum;  // as in evaluate_batch
+        b.k[n] = k;
+        b.dx[n] = dx;
+        b.dy[n] = dy;
+        b.dz[n] = dz;
+        b.ri[n] = ri;
+        b.rj[n] = rj;
+        n += touching ? 1 : 0;
+        // One rare branch: whether a pair opened is a bitwise and, not a second jump on
+        // "touching" (which mispredicts on a real packing).
+        const bool opened =
+            static_cast<int>(!touching) & static_cast<int>(ws.pair_state[k] != PairState::apart);
+        if (opened) {
+            pairs.history[k] = ShearHistory{};
+            if (!ws.direct) {
+                ws.partner_force.col(k).setZero();
+                ws.partner_torque.col(k).setZero();
+            }
+        }
+        ws.pair_state[k] = PairState::apart;  // a touching pair's state comes with the scatter
+    }
+    b.count = n;
+}
+
+[[gnu::noinline]] void
+gather_batch(const Particles& p,
+             const std::array<HookeCundallStrack, kind_count * kind_count>& material,
+             const PairList& pairs, PairBatch& b) {
+    const double* v = p.v.data();
+    const double* w = p.w.data();
+    for (int q = 0; q < b.count; ++q) {
+        const Index k = b.k[q];
+        const Index i = pairs.owner[k], j = pairs.partner[k];
         b.vx[q] = v[3 * i] - v[3 * j];
         b.vy[q] = v[3 * i + 1] - v[3 * j + 1];
         b.vz[q] = v[3 * i + 2] - v[3 * j + 2];
@@ -114,7 +153,8 @@ gather_batch(const Particles& p,
 }
 
 template <bool radius_scaling>  // a template parameter: a run-time flag blocks vectorisation
-[[gnu::noinline]] void evaluate_batch(double dt, int count, PairBatch& b) {
+[[gnu::noinline]] void evaluate_batch(double dt, PairBatch& b) {
+    const int count = b.count;
 #pragma omp simd
     for (int q = 0; q < count; ++q) {
         const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
@@ -161,20 +201,26 @@ template <bool radius_scaling>  // a template parameter: a run-time flag blocks 
     }
 }
 
-[[gnu::noinline]] void scatter_batch(Particles& p, PairList& pairs, Index k0, int count,
-                                     const PairBatch& b, ForceWorkspace& ws) {
-    for (int q = 0; q < count; ++q) {
-        const Index k = k0 + q;
-        // Branch-free: an open pair (about a third) stores its zeros like any other. A branch on
-        // "touching" here mispredicts on real packings (measured: 1.35x slower at 8k than on a
-        // periodically repeated packing whose pattern the predictor learns).
+[[gnu::noinline]] void scatter_batch(Particles& p, PairList& pairs, const PairBatch& b,
+                                     ForceWorkspace& ws) {
+    for (int q = 0; q < b.count; ++q) {
+        const Index k = b.k[q];
         ShearHistory& h = pairs.history[k];
         h.spring = Vec3(b.sx[q], b.sy[q], b.sz[q]);
         h.sliding = b.sliding[q] != 0.0;
-        ws.partner_force.col(k) = Vec3(-b.fx[q], -b.fy[q], -b.fz[q]);
-        ws.partner_torque.col(k) = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
         ws.pair_state[k] = static_cast<PairState>(static_cast<std::uint8_t>(b.state[q]));
         const Index i = pairs.owner[k];
+        const Vec3 share(-b.fx[q], -b.fy[q], -b.fz[q]);
+        const Vec3 share_torque(b.tjx[q], b.tjy[q], b.tjz[q]);
+        if (ws.direct) {  // one thread: the partner's sum grows in pair order, as the gather's
+                          // would
+            const Index j = pairs.partner[k];
+            ws.partner_sum_force.col(j) += share;
+            ws.partner_sum_torque.col(j) += share_torque;
+        } else {
+            ws.partner_force.col(k) = share;
+            ws.partner_torque.col(k) = share_torque;
+        }
         p.f.col(i) += Vec3(b.fx[q], b.fy[q], b.fz[q]);
         p.torque.col(i) += Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
     }
@@ -188,28 +234,44 @@ void pair_forces(Particles& p,
         p.f.col(i).setZero();
         p.torque.col(i).setZero();
     }
+    if (ws.direct) {
+        ws.partner_sum_force.setZero();
+        ws.partner_sum_torque.setZero();
+    }
     PairBatch b;
     const Index end = pairs.owner_begin(hi);
     for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += batch) {
         const int count = static_cast<int>(std::min<Index>(batch, end - k0));
-        gather_batch(p, material, pairs, k0, count, b);
+        select_touching(p, pairs, k0, count, b, ws);
+        gather_batch(p, material, pairs, b);
         if (radius_scaling)
-            evaluate_batch<true>(dt, count, b);
+            evaluate_batch<true>(dt, b);
         else
-            evaluate_batch<false>(dt, count, b);
-        scatter_batch(p, pairs, k0, count, b, ws);
+            evaluate_batch<false>(dt, b);
+        scatter_batch(p, pairs, b, ws);
     }
 }
 
 }  // namespace
 
-void size_workspace(const PairList& pairs, const Bonds& bonds, ForceWorkspace& ws) {
+void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWorkspace& ws) {
     const Index np = pairs.pair_count();
-    if (ws.partner_force.cols() != np) {
+    const bool direct = omp_get_max_threads() == 1;
+    // After a rebuild, or when the per-pair partner shares were not kept (one thread), no stored
+    // state can be trusted: `unknown` makes the next evaluation zero every open pair.
+    const bool stale = ws.sized_for != pairs.builds ||
+                       static_cast<Index>(ws.pair_state.size()) != np || (ws.direct && !direct);
+    if (!direct && ws.partner_force.cols() != np) {
         ws.partner_force.resize(3, np);
         ws.partner_torque.resize(3, np);
-        ws.pair_state.resize(np);
     }
+    if (direct && ws.partner_sum_force.cols() != n) {
+        ws.partner_sum_force.resize(3, n);
+        ws.partner_sum_torque.resize(3, n);
+    }
+    if (stale) ws.pair_state.assign(np, PairState::unknown);
+    ws.sized_for = pairs.builds;
+    ws.direct = direct;
     if (ws.bond_force.cols() != bonds.size()) ws.bond_force.resize(3, bonds.size());
 }
 
@@ -230,13 +292,22 @@ void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds,
 
 void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& bonds,
                      const PairList& pairs, const ForceWorkspace& ws) {
-    Vec3 f = p.f.col(i);  // the owner's own sum, from pair_and_bond_phase
-    Vec3 t = p.torque.col(i);
-    for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
-        const Index k = pairs.reverse_pair[r];
-        f += ws.partner_force.col(k);
-        t += ws.partner_torque.col(k);
+    // Partner shares (ascending pair order) + the owner's own sum from pair_and_bond_phase.
+    Vec3 f, t;
+    if (ws.direct) {
+        f = ws.partner_sum_force.col(i);
+        t = ws.partner_sum_torque.col(i);
+    } else {
+        f.setZero();
+        t.setZero();
+        for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
+            const Index k = pairs.reverse_pair[r];
+            f += ws.partner_force.col(k);
+            t += ws.partner_torque.col(k);
+        }
     }
+    f += p.f.col(i);
+    t += p.torque.col(i);
     if (!bonds.by_particle_start.empty()) {
         for (Index r = bonds.by_particle_start[i]; r < bonds.by_particle_start[i + 1]; ++r) {
             const Index b = bonds.by_particle[r];
@@ -261,7 +332,7 @@ void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& b
 void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                     double dt, ForceWorkspace& ws) {
     const Index n = p.size();
-    size_workspace(pairs, bonds, ws);
+    size_workspace(pairs, bonds, n, ws);
 #pragma omp parallel
     {
         pair_and_bond_phase(p, ff, bonds, pairs, dt, ws);

@@ -2,11 +2,13 @@
 // Everything that produces forces: pair contacts (one material per pair of kinds), bonds, walls
 // and optional viscous damping; and the loops that evaluate them.
 //
-// Determinism: each pair's and each bond's force is computed on its own (in parallel): the owner i
-// of a pair sums its side at once, in pair order, and the partner's side is stored. Then every
-// particle adds, in a fixed order, the pairs where it is the partner, its bonds, the walls and the
-// damping. No atomics, no thread-order reductions: the result is bit-for-bit the same at any
-// thread count.
+// Determinism: each pair's and each bond's force is computed on its own. A particle's force is
+// always summed in one order: its partner shares (the pairs where it is the partner, ascending),
+// plus its owner sum (its own pairs, in pair order), then its bonds, the walls and the damping.
+// On several threads the partner shares are stored per pair and summed by each particle after a
+// barrier; on one thread they are summed as the pairs are evaluated (the same additions in the
+// same order, without the per-pair arrays). No atomics, no thread-order reductions: the result is
+// bit-for-bit the same at any thread count.
 
 #include "contact/bonds.hpp"
 #include "contact/elastic_wall.hpp"
@@ -27,7 +29,9 @@ namespace gouge {
 enum class StiffnessScaling : std::uint8_t { none, radius };
 
 // State of a pair at the last evaluation, for the observables.
-enum class PairState : std::uint8_t { apart = 0, sticking = 1, slipping = 2 };
+// `unknown` (after a rebuild) only tells the next evaluation that the pair's stored history and
+// partner share may be nonzero; an evaluation always leaves one of the other three.
+enum class PairState : std::uint8_t { apart = 0, sticking = 1, slipping = 2, unknown = 3 };
 
 struct ForceField {
     std::array<HookeCundallStrack, kind_count * kind_count> material{};  // by material_row()
@@ -42,11 +46,17 @@ struct ForceField {
 };
 
 // Per-pair results of the last evaluation (kept for observables and the gather).
+// An open pair's history and partner share are zero; the evaluation skips open pairs and zeroes
+// only those that were touching at the previous evaluation (pair_state says which).
 struct ForceWorkspace {
-    Mat3X partner_force;   // force on the partner j of each pair
-    Mat3X partner_torque;  // torque on the partner j
+    Mat3X partner_force;       // force on the partner j of each pair (several threads)
+    Mat3X partner_torque;      // torque on the partner j (several threads)
+    Mat3X partner_sum_force;   // per particle: the sum of its partner shares (one thread)
+    Mat3X partner_sum_torque;  // per particle (one thread)
     std::vector<PairState> pair_state;
-    Mat3X bond_force;  // force on bond end i
+    Mat3X bond_force;             // force on bond end i
+    bool direct = false;          // this evaluation sums partner shares as it goes (one thread)
+    std::int64_t sized_for = -1;  // PairList::builds the per-pair arrays belong to
 };
 
 // Evaluates all forces at the current positions and velocities into p.f and p.torque.
@@ -56,10 +66,11 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
 
 // The phases of compute_forces, for a step loop that fuses them with other per-particle work in
 // one parallel region:
-//   size_workspace (outside the region); then every thread calls pair_and_bond_phase; a barrier;
-//   then gather_particle(i) for every i, in any partition.
+//   size_workspace (outside the region, which then must run omp_get_max_threads() threads or
+//   one); then every thread calls pair_and_bond_phase; a barrier; then gather_particle(i) for
+//   every i, in any partition.
 // pair_and_bond_phase leaves each owner's own sum in p.f / p.torque and ends without a barrier.
-void size_workspace(const PairList& pairs, const Bonds& bonds, ForceWorkspace& ws);
+void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWorkspace& ws);
 void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                          double dt, ForceWorkspace& ws);
 void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& bonds,

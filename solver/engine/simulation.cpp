@@ -2,6 +2,7 @@
 
 #include "core/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -57,11 +58,14 @@ void Simulation::sample() {
 void Simulation::sample_final_state() {
     // Symplectic Euler evaluates the forces of step n at the start of the next step; to close
     // the series at the last step, evaluate them now and put the contact history back, so the
-    // next step evaluates exactly the same forces again (and does not sample twice).
+    // next step evaluates exactly the same forces again (and does not sample twice). The pair
+    // states then no longer say which histories are zero: `unknown` lets the next evaluation
+    // zero every open pair, as the uninterrupted run has them.
     const std::vector<ShearHistory> saved = pairs.history;
     compute_forces(p, ff, bonds, pairs, dt, ws);
     pairs.history = saved;
     sample();
+    std::fill(ws.pair_state.begin(), ws.pair_state.end(), PairState::unknown);
 }
 
 namespace {
@@ -108,7 +112,7 @@ void Simulation::fused_euler_step() {
     // are placed, as in the unfused step.
     const Index n = p.size();
     const StepCheck check(speed_limit, pairs.skin);
-    size_workspace(pairs, bonds, ws);
+    size_workspace(pairs, bonds, n, ws);
     Index bad = -1;
     bool rebuild = false;
 #pragma omp parallel

@@ -111,6 +111,46 @@ TEST(Determinism, OneThreadAndTwoThreadsGiveTheSameBits) {
     }
 }
 
+// One thread sums the partner shares as it evaluates the pairs; several store them per pair and
+// sum them after a barrier. Switching between the two in the middle of a run (the per-pair shares
+// of pairs that opened meanwhile were never zeroed) must not change a bit; and an open pair keeps
+// no history, although the evaluation skips open pairs.
+TEST(Determinism, SwitchingThreadCountsMidRunGivesTheSameBits) {
+    omp_set_num_threads(1);
+    Simulation straight = dense_packing(40, 20, 5);
+    straight.prepare();
+    straight.advance(4500);
+    Simulation switched = dense_packing(40, 20, 5);
+    switched.prepare();
+    for (const auto& [threads, steps] : {std::pair{2, 1500}, {1, 1500}, {2, 1499}}) {
+        omp_set_num_threads(threads);
+        switched.advance(steps);
+    }
+    const Mat3X evaluated_at = switched.p.x;  // the last step's forces and history are from here
+    switched.advance(1);
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_GT(straight.pairs.builds, 1);
+    EXPECT_TRUE(bitwise_equal(straight.p.x, switched.p.x));
+    EXPECT_TRUE(bitwise_equal(straight.p.w, switched.p.w));
+    EXPECT_TRUE(bitwise_equal(straight.p.f, switched.p.f));
+    Index open = 0, touching = 0;
+    for (Index k = 0; k < switched.pairs.pair_count(); ++k) {
+        const Index i = switched.pairs.owner[k], j = switched.pairs.partner[k];
+        Vec3 d = evaluated_at.col(j) - evaluated_at.col(i);
+        d[0] += switched.pairs.shift_x[k];
+        const double reach = switched.p.radius[i] + switched.p.radius[j];
+        if (d.squaredNorm() < reach * reach) {
+            touching += switched.pairs.history[k].spring != Vec3::Zero();
+            continue;
+        }
+        ++open;
+        ASSERT_EQ(switched.pairs.history[k].spring, Vec3::Zero()) << "open pair " << k;
+        ASSERT_FALSE(switched.pairs.history[k].sliding) << "open pair " << k;
+    }
+    EXPECT_GT(open, 1000);     // the test sees open pairs
+    EXPECT_GT(touching, 100);  // and springs in play
+}
+
 // The step loop fuses forces, kick, drift and the rebuild check into one parallel region on
 // steps without a sample, and runs them one after the other on sampled steps. Both must give the
 // same bits, with a driven boundary and a servo in play.
