@@ -142,6 +142,14 @@ std::optional<RunRow> Store::run(const std::string& id) {
     return std::nullopt;
 }
 
+double Store::time_end(const std::string& id) {
+    Statement s(c_, "SELECT provenance_json FROM runs WHERE id = ?");
+    s.bind(1, id);
+    if (!s.step() || s.is_null(0)) return NAN;
+    const nlohmann::json p = nlohmann::json::parse(s.text(0), nullptr, false);
+    return p.is_object() ? p.value("time_end", NAN) : NAN;
+}
+
 void Store::mark_running(const std::string& id) {
     Statement s(c_, "UPDATE runs SET state = 'running', attempts = attempts + 1, started = ?, "
                     "progress = 0, error = NULL WHERE id = ?");

@@ -63,6 +63,8 @@ public:
     void add_run(int campaign_id, const RunRow& r);
     std::vector<RunRow> runs();
     std::optional<RunRow> run(const std::string& id);
+    // The simulated time a finished run ended at (from its provenance), or NaN.
+    double time_end(const std::string& id);
 
     void mark_running(const std::string& id);
     void set_progress(const std::string& id, double progress, const std::string& checkpoint);

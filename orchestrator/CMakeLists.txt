@@ -3,6 +3,7 @@ add_library(gouge_orchestrator STATIC
     campaign/spec.cpp
     plan/plan.cpp
     plan/pick_times.cpp
+    plan/remaining.cpp
     measure/measures.cpp
     measure/weakening.cpp
     measure/thresholds.cpp

@@ -12,6 +12,7 @@
 #include "io/run_file.hpp"
 #include "measure/thresholds.hpp"
 #include "plan/plan.hpp"
+#include "plan/remaining.hpp"
 
 #include <CLI/CLI.hpp>
 #include <mpi.h>
@@ -58,6 +59,15 @@ int lock_folder(const plan::Layout& layout) {
     return fd;
 }
 
+// Whether a `campaign run` holds the folder now (its lock is taken).
+bool folder_in_use(const plan::Layout& layout) {
+    const int fd = ::open(layout.lock().c_str(), O_RDONLY);
+    if (fd < 0) return false;
+    const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+    ::close(fd);
+    return busy;
+}
+
 int do_run(const std::string& file, std::string workdir, int jobs, int threads, int rank,
            int ranks) {
     campaign::Spec spec = campaign::read_spec(file);
@@ -92,7 +102,8 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
     if (ranks > 1) {
         f = farm::mpi_farm(ranks, threads > 0 ? threads : 1);
     } else {
-        jobs = std::max(1, jobs);
+        // Default: one run per core, one thread each (side by side beats two threads on one run).
+        if (jobs <= 0) jobs = threads > 0 ? std::max(1, cores / threads) : cores;
         const int per = threads > 0 ? threads : std::max(1, cores / jobs);
         f = farm::local_farm(spec, jobs, per);
     }
@@ -119,34 +130,78 @@ std::string db_of(const std::string& dir) {
     return path;
 }
 
+// "1 h 52 min", "14 min", "40 s".
+std::string wall_time(double seconds) {
+    char buf[64];
+    if (seconds >= 3600)
+        std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(seconds / 3600),
+                      static_cast<int>(std::fmod(seconds, 3600) / 60));
+    else if (seconds >= 60)
+        std::snprintf(buf, sizeof buf, "%d min", static_cast<int>(seconds / 60));
+    else
+        std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+    return buf;
+}
+
+// The ETA from the remaining particle-steps and the rate measured on the runs done so far.
+void print_eta(const std::string& dir, const std::vector<db::RunRow>& runs, db::Store& store) {
+    double steps = 0, seconds = 0;
+    std::int64_t particles = 0;
+    int running = 0;
+    const bool active = folder_in_use(plan::Layout{dir});
+    for (const auto& r : runs) {
+        running += active && r.state == "running";
+        if (r.state != "done" || r.seconds <= 0) continue;
+        steps += static_cast<double>(r.steps);
+        seconds += r.seconds;
+        particles = std::max(particles, r.particles);
+    }
+    const campaign::Spec spec = campaign::read_spec(plan::Layout{dir}.spec());
+    const plan::RemainingWork left = plan::remaining_work(spec, runs, store);
+    if (left.steps <= 0) return;
+    if (seconds <= 0 || particles <= 0) {
+        std::cout << "  eta: once the first run is done (it measures the rate)\n";
+        return;
+    }
+    const double rate = steps / seconds;  // steps per second of one run
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int slots = running > 0 ? running : cores;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "  remaining: %s%.3g particle-steps; measured %.3g particle-steps/s per run\n"
+                  "  eta: %s%s of wall time at %d run%s at once%s\n",
+                  left.upper_bound ? "at most " : "", left.steps * particles, rate * particles,
+                  left.upper_bound ? "at most " : "about ",
+                  wall_time(plan::eta_seconds(left, rate, slots)).c_str(), slots,
+                  slots == 1 ? "" : "s", running > 0 ? " (as now)" : " (one per core)");
+    std::cout << line;
+}
+
 int do_status(const std::string& dir) {
     db::Store store(db_of(dir), true);
     const auto runs = store.runs();
     std::map<std::string, std::map<std::string, int>> counts;
-    double seconds = 0, done_runs = 0;
-    for (const auto& r : runs) {
-        ++counts[r.kind][r.state];
-        if (r.state == "done") seconds += r.seconds, ++done_runs;
-    }
+    for (const auto& r : runs) ++counts[r.kind][r.state];
     std::cout << dir << ": " << runs.size() << " runs\n";
     for (const auto& [kind, states] : counts) {
         std::cout << "  " << kind << ":";
         for (const auto& [state, n] : states) std::cout << " " << state << "=" << n;
         std::cout << "\n";
     }
-    int pending = 0;
+    const bool active = folder_in_use(plan::Layout{dir});
+    if (!active && counts.size() && runs.size() &&
+        std::any_of(runs.begin(), runs.end(), [](const auto& r) { return r.state != "done"; }))
+        std::cout << "  not running: `campaign resume " << dir << "` continues it\n";
     for (const auto& r : runs) {
         if (r.state == "running")
-            std::cout << "  running " << r.id.substr(0, 12) << " " << r.kind << " "
-                      << r.pressure_mpa << " MPa " << static_cast<int>(100 * r.progress) << "%\n";
+            std::cout << "  " << (active ? "running " : "stopped ") << r.id.substr(0, 12) << " "
+                      << r.kind << " " << r.pressure_mpa << " MPa "
+                      << static_cast<int>(100 * r.progress) << "%\n";
         if (r.state == "failed")
             std::cout << "  failed  " << r.id.substr(0, 12) << " " << r.kind << ": " << r.error
                       << "\n";
-        if (r.state == "pending" || r.state == "running") ++pending;
     }
-    if (done_runs > 0 && pending > 0)
-        std::cout << "  eta: about " << static_cast<int>(pending * seconds / done_runs)
-                  << " s of solver time at the mean run cost so far\n";
+    print_eta(dir, runs, store);
     return 0;
 }
 
@@ -207,17 +262,22 @@ int main(int argc, char** argv) {
     CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
     app.require_subcommand(1);
     std::string file, dir, format = "table", what = "friction-drops", sql;
-    int jobs = 1, threads = 0;
+    int jobs = 0, threads = 0;
     double pressure = NAN;
     auto* run = app.add_subcommand("run", "run (or resume) the campaign of FILE");
     run->add_option("file", file, "campaign JSON")->required();
     run->add_option("--workdir", dir, "campaign folder (default runs/<name>)");
-    run->add_option("--jobs", jobs, "runs at once on this machine")->check(CLI::PositiveNumber);
+    run->add_option("--jobs", jobs,
+                    "runs at once on this machine (default: cores / threads per run)")
+        ->check(CLI::PositiveNumber);
     run->add_option("--threads-per-run", threads, "OpenMP threads per run (default cores / jobs)")
         ->check(CLI::PositiveNumber);
     auto* resume = app.add_subcommand("resume", "continue the campaign in DIR");
     resume->add_option("dir", dir, "campaign folder")->required();
-    resume->add_option("--jobs", jobs, "runs at once on this machine")->check(CLI::PositiveNumber);
+    resume
+        ->add_option("--jobs", jobs,
+                     "runs at once on this machine (default: cores / threads per run)")
+        ->check(CLI::PositiveNumber);
     resume->add_option("--threads-per-run", threads, "OpenMP threads per run")
         ->check(CLI::PositiveNumber);
     auto* status = app.add_subcommand("status", "progress of the campaign in DIR");

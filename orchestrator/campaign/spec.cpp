@@ -91,7 +91,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     const json sh = doc.value("shear", json::object());
     if (r.object(sh, "/shear",
                  {"velocity", "ramp_time", "duration", "damping", "servo_gain", "max_speed",
-                  "checkpoint_every", "sample_every", "materials"})) {
+                  "checkpoint_every", "fork_checkpoint_every", "sample_every", "materials"})) {
         auto& x = s.shear;
         x.velocity = r.number(sh, "/shear", "velocity", x.velocity, positive("L0/t0"));
         x.ramp_time = r.number(sh, "/shear", "ramp_time", x.ramp_time, non_negative("t0"));
@@ -101,6 +101,9 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
         x.max_speed = r.number(sh, "/shear", "max_speed", x.max_speed, positive("L0/t0"));
         x.checkpoint_every =
             r.number(sh, "/shear", "checkpoint_every", x.checkpoint_every, positive("t0"));
+        x.fork_checkpoint_every = r.number(sh, "/shear", "fork_checkpoint_every",
+                                           x.fork_checkpoint_every, non_negative("t0"));
+        if (x.fork_checkpoint_every >= x.checkpoint_every) x.fork_checkpoint_every = 0.0;
         x.sample_every = r.integer(sh, "/shear", "sample_every", x.sample_every, 1);
         if (sh.contains("materials")) x.materials = sh.at("materials");
     }

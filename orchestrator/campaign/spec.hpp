@@ -21,6 +21,9 @@ struct Consolidation {
 struct Shear {
     double velocity = 0.004, ramp_time = 0.5, duration = 20.0, damping = 0.0;
     double servo_gain = 1e-6, max_speed = 0.1, checkpoint_every = 2.0;
+    // Extra checkpoints for the forks' catch-up (0: none). Those no fork starts from are deleted
+    // once the vibration times are picked; the checkpoint_every ones stay.
+    double fork_checkpoint_every = 0.0;
     std::int64_t sample_every = 100;
     nlohmann::json materials;  // optional: the materials for shear (null: the scene's)
 };

@@ -74,6 +74,8 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
         req.steps = steps_until(r.sim, job.at("until"));
         total = std::max<std::int64_t>(1, req.steps);
         req.checkpoint_every = spec.shear.checkpoint_every;
+        for (const json& t : job.value("checkpoint_at", json::array()))
+            req.checkpoint_at.push_back(t.get<double>());
         req.checkpoint_prefix = job.at("checkpoint_prefix");
         req.on_checkpoint = [&](const std::string& path, std::int64_t step) {
             emit({{"event", "progress"},

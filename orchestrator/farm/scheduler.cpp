@@ -32,12 +32,49 @@ bool is_control(const db::RunRow& r) {
     return r.amplitude && *r.amplitude == 0.0 && !r.twin;
 }
 
-double provenance_time(const db::RunRow& r, db::Store& store) {
-    db::Statement s(store.connection(), "SELECT provenance_json FROM runs WHERE id = ?");
-    s.bind(1, r.id);
-    if (!s.step()) return NAN;
-    const json p = json::parse(s.text(0), nullptr, false);
-    return p.is_object() ? p.value("time_end", NAN) : NAN;
+// The reference's checkpoints on disk, by time (from the step in their name).
+std::map<double, fs::path> reference_checkpoints(const campaign::Spec& spec,
+                                                 const plan::Layout& layout,
+                                                 const std::string& reference) {
+    std::map<double, fs::path> out;
+    const double dt = spec.scene.value("run", json::object()).value("dt", 1.5e-5);
+    if (!fs::exists(layout.run_dir(reference))) return out;
+    for (const auto& e : fs::directory_iterator(layout.run_dir(reference))) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("cp_", 0) != 0 || e.path().extension() != ".h5") continue;
+        out[std::stod(name.substr(3, 12)) * dt] = e.path();
+    }
+    return out;
+}
+
+// Once the vibration times are known, the extra fork checkpoints (shear.fork_checkpoint_every)
+// that no fork starts from are deleted; the regular ones (checkpoint_every) and the latest stay.
+void prune_fork_checkpoints(const campaign::Spec& spec, const plan::Layout& layout,
+                            const db::RunRow& reference, const std::vector<double>& t_prime,
+                            std::ostream& log) {
+    if (spec.shear.fork_checkpoint_every <= 0) return;
+    const double dt = spec.scene.value("run", json::object()).value("dt", 1.5e-5);
+    const auto regular = std::max<std::int64_t>(1, std::llround(spec.shear.checkpoint_every / dt));
+    const std::map<double, fs::path> cps = reference_checkpoints(spec, layout, reference.id);
+    std::set<fs::path> keep;
+    for (double t : t_prime) {  // the latest checkpoint at or before each fork time
+        auto it = cps.upper_bound(t - spec.vibration.fork_lead + 1e-12);
+        if (it != cps.begin()) keep.insert(std::prev(it)->second);
+    }
+    if (!cps.empty()) keep.insert(cps.rbegin()->second);
+    int removed = 0;
+    std::uintmax_t bytes = 0;
+    for (const auto& [t, path] : cps) {
+        const std::int64_t step = std::llround(t / dt);
+        if (keep.count(path) || step % regular == 0) continue;
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(path, ec);
+        if (fs::remove(path, ec)) ++removed, bytes += ec ? 0 : size;
+        fs::remove(fs::path(path).replace_extension(".xmf"), ec);  // its XDMF sidecar
+    }
+    if (removed > 0)
+        log << "[info] " << reference.pressure_mpa << " MPa: deleted " << removed
+            << " fork checkpoints no fork starts from (" << bytes / 1000000 << " MB)\n";
 }
 
 }  // namespace
@@ -87,7 +124,7 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         const db::RunRow& ref = rows.at(ps.reference);
         const db::RunRow& con = rows.at(ps.consolidate);
         if (ref.state != "done") return false;
-        const double t0 = provenance_time(con, store);
+        const double t0 = store.time_end(con.id);
         const campaign::TimesRule& rule = spec.times[ps.index];
         if (!rule.listed.empty()) {
             for (double t : rule.listed) ps.t_prime.push_back(t0 + t);
@@ -106,6 +143,7 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                 log << "[warn] " << ps.p << " MPa: only " << ps.t_prime.size() << " of "
                     << rule.count << " vibration times could be picked\n";
         }
+        prune_fork_checkpoints(spec, layout, ref, ps.t_prime, log);
         // Record t' on the perturbed rows.
         for (auto& [id, r] : rows) {
             if (r.kind != "perturbed" || std::abs(r.pressure_mpa - ps.p) > 1e-9 ||
@@ -140,7 +178,7 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                 continue;
             }
             if (con.state != "done") continue;
-            const double t0 = provenance_time(con, store);
+            const double t0 = store.time_end(con.id);
             if (ref.state == "pending" && !in_flight.count(ref.id)) {
                 std::string resume = layout.absolute(ref.checkpoint);
                 if (!resume.empty() && !fs::exists(resume)) resume.clear();
@@ -150,6 +188,7 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                         {"start", layout.absolute(con.output)},
                         {"resume", resume},
                         {"until", t0 + spec.shear.duration},
+                        {"checkpoint_at", plan::fork_checkpoint_times(spec, t0)},
                         {"out", layout.run_file(ref.id)},
                         {"checkpoint_prefix", layout.checkpoint_prefix(ref.id)}},
                        ref.id);
@@ -163,15 +202,8 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                 if (!fork_ready(ps, i)) {
                     if (in_flight.count(fkey) || fork_failed.count(fkey)) continue;
                     json cps = json::array();
-                    for (const auto& e : fs::directory_iterator(layout.run_dir(ps.reference))) {
-                        const std::string name = e.path().filename().string();
-                        if (name.rfind("cp_", 0) != 0 || e.path().extension() != ".h5") continue;
-                        const double step = std::stod(name.substr(3, 12));
-                        cps.push_back(
-                            {{"path", e.path().string()},
-                             {"time",
-                              step * spec.scene.value("run", json::object()).value("dt", 1.5e-5)}});
-                    }
+                    for (const auto& [t, path] : reference_checkpoints(spec, layout, ps.reference))
+                        cps.push_back({{"path", path.string()}, {"time", t}});
                     submit({{"kind", "fork"},
                             {"reference", ps.reference},
                             {"index", i},
@@ -328,16 +360,16 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
             const PressureState* ps = nullptr;
             for (const auto& q : pressures)
                 if (q.reference == r.parent) ps = &q;
-            const double t0 = ps ? provenance_time(rows.at(ps->consolidate), store) : 0;
+            const double t0 = ps ? store.time_end(ps->consolidate) : 0;
             out.naive_particle_steps += (plan::run_end(spec, *r.t_prime) - t0) / dt * r.particles;
         }
     }
     // Fork catch-up from the nearest reference checkpoint.
     for (const auto& ps : pressures)
         for (size_t i = 0; i < ps.t_prime.size(); ++i) {
-            const double lead = std::fmod(ps.t_prime[i] - spec.vibration.fork_lead -
-                                              provenance_time(rows.at(ps.consolidate), store),
-                                          spec.shear.checkpoint_every);
+            const double lead =
+                std::fmod(ps.t_prime[i] - spec.vibration.fork_lead - store.time_end(ps.consolidate),
+                          plan::checkpoint_spacing(spec));
             out.particle_steps += lead / dt * rows.at(ps.reference).particles;
         }
     return out;

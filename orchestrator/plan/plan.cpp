@@ -140,6 +140,19 @@ double run_end(const campaign::Spec& spec, double t_prime) {
     return window_end(spec, t_prime) + spec.extension;
 }
 
+std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start) {
+    std::vector<double> out;
+    const double every = spec.shear.fork_checkpoint_every;
+    if (every <= 0) return out;
+    for (long k = 1; k * every < spec.shear.duration; ++k) out.push_back(shear_start + k * every);
+    return out;
+}
+
+double checkpoint_spacing(const campaign::Spec& spec) {
+    return spec.shear.fork_checkpoint_every > 0 ? spec.shear.fork_checkpoint_every
+                                                : spec.shear.checkpoint_every;
+}
+
 json twin_nudge(const campaign::Spec& spec, int twin) {
     return {{"particle", "loaded_gouge"}, {"dx", twin * spec.twin_nudge}};
 }

@@ -45,5 +45,10 @@ double window_begin(const campaign::Spec& spec, double t_prime);
 double window_end(const campaign::Spec& spec, double t_prime);
 // End of a perturbed run: W's end plus the extension.
 double run_end(const campaign::Spec& spec, double t_prime);
+// The reference's extra checkpoints for the forks (absolute times after shear_start, before its
+// end; empty without shear.fork_checkpoint_every).
+std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start);
+// The catch-up interval of a fork: the spacing of the reference checkpoints it can start from.
+double checkpoint_spacing(const campaign::Spec& spec);
 
 }  // namespace gouge::plan

@@ -160,6 +160,14 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
                         smoke + " --workdir " + dir.string() + " --threads-per-run 1");
         EXPECT_NE(r.exit_code, 2) << r.out;
     }
+    const CommandResult st = run_command(bin + " status " + dir.string());
+    if (st.out.find("perturbed: done=8") == std::string::npos) {  // killed before the end
+        EXPECT_NE(st.out.find("not running: `campaign resume"), std::string::npos) << st.out;
+        const bool measured = st.out.find("consolidate: done=1") != std::string::npos;
+        EXPECT_NE(st.out.find(measured ? "(one per core)" : "once the first run is done"),
+                  std::string::npos)
+            << st.out;
+    }
     const CommandResult r = run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_EQ(drops(dir), *baseline);
@@ -175,6 +183,36 @@ TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("1 MPI worker rank"), std::string::npos) << r.out;
     EXPECT_EQ(drops(dir), *baseline);
+}
+
+// Extra checkpoints for the forks' catch-up change where a fork starts, not what it computes
+// (restarts are exact): the same measures. Once the times are picked, only the checkpoints a fork
+// starts from, the regular ones and the latest stay.
+TEST_F(Campaign, ForkCheckpointsGiveTheSameMeasuresAndOnlyTheNeededOnesStay) {
+    const fs::path dir = *root / "fork_checkpoints";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    json spec = json::parse(std::ifstream(smoke));
+    spec["scene"] = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
+    spec["shear"]["fork_checkpoint_every"] = 0.05;  // checkpoint_every is 0.2
+    const fs::path file = dir / "smoke_dense.json";
+    std::ofstream(file) << spec.dump(1);
+    const CommandResult r = run_command(bin + " run " + file.string() + " --workdir " +
+                                        (dir / "study").string() + " --threads-per-run 1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("fork checkpoints no fork starts from"), std::string::npos) << r.out;
+    auto measures_of = [](json rows) {
+        for (json& row : rows)
+            for (const char* key : {"run_id", "id", "run", "seconds"}) row.erase(key);
+        return rows;
+    };
+    EXPECT_EQ(measures_of(drops(dir / "study")), measures_of(*baseline));
+    // Kept: 0.2 and 0.4 and 0.6 (regular), the latest, one per vibration time: at most 6 of 13.
+    int kept = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "study" / "runs"))
+        kept += e.path().filename().string().rfind("cp_", 0) == 0 && e.path().extension() == ".h5";
+    EXPECT_GE(kept, 3);
+    EXPECT_LE(kept, 6);
 }
 
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
