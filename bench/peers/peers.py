@@ -1,4 +1,4 @@
-"""Peer benchmark: gouge against ESyS-Particle and LIGGGHTS on the same packing (issue 8).
+"""Peer benchmark: gouge against ESyS-Particle, LIGGGHTS and LAMMPS on the same packing.
 
 Run through bench/peers/run (which installs the peers); see bench/peers/README.md for what is
 matched and how to read the table. Needs /usr/bin/python3 (numpy, h5py).
@@ -39,8 +39,9 @@ ESYS_WALL_BINS = 100
 ESYS_MIN_WORKERS = 2
 
 GROUP = {0: "gouge", 2: "substrate_roughness", 4: "driver_roughness"}  # HCP (1, 3) is dropped
-CODES = ("gouge", "esys", "liggghts")
-LABEL = {"gouge": "gouge", "esys": "ESyS-Particle", "liggghts": "LIGGGHTS"}
+CODES = ("gouge", "esys", "liggghts", "lammps")
+LABEL = {"gouge": "gouge", "esys": "ESyS-Particle", "liggghts": "LIGGGHTS", "lammps": "LAMMPS"}
+EXECUTABLE = {"esys": "esysparticle", "liggghts": "liggghts", "lammps": "lmp"}
 
 
 def log(msg):
@@ -275,6 +276,23 @@ def run_esys(args, meta, procs, steps, sample_steps, out_dir):
 # ---------------------------------------------------------------------------------------------
 # LIGGGHTS
 
+# The part of the input LIGGGHTS and LAMMPS share: integration, the moving layers, observables.
+LMP_FAMILY_TAIL = """\
+fix             integ gouge nve/sphere
+fix             mvbot bottom move linear 0.0 0.0 0.0
+fix             mvtop top move linear {v} 0.0 0.0
+compute         ftop top reduce sum fx fy fz
+compute         ket gouge ke
+compute         ker gouge erotate/sphere
+compute         cat all contact/atom
+compute         nc all reduce sum c_cat
+thermo_style    custom step c_ftop[1] c_ftop[2] c_ftop[3] c_ket c_ker c_nc
+thermo_modify   norm no lost error
+thermo          {every}
+run             {steps}
+"""
+
+
 LIGGGHTS_IN = """\
 # peer benchmark (bench/peers): written by peers.py
 units           si
@@ -303,19 +321,7 @@ fix             zlo gouge wall/gran model hooke/stiffness tangential history &
                 primitive type 4 zplane 0.0
 fix             zhi gouge wall/gran model hooke/stiffness tangential history &
                 primitive type 4 zplane {lz}
-fix             integ gouge nve/sphere
-fix             mvbot bottom move linear 0.0 0.0 0.0
-fix             mvtop top move linear {v} 0.0 0.0
-compute         ftop top reduce sum fx fy fz
-compute         ket gouge ke
-compute         ker gouge erotate/sphere
-compute         cat all contact/atom
-compute         nc all reduce sum c_cat
-thermo_style    custom step c_ftop[1] c_ftop[2] c_ftop[3] c_ket c_ker c_nc
-thermo_modify   norm no lost error
-thermo          {every}
-run             {steps}
-"""
+""" + LMP_FAMILY_TAIL
 
 
 def liggghts_matrix(pair):
@@ -323,20 +329,26 @@ def liggghts_matrix(pair):
     return " ".join("%.10g" % pair(i, j) for i in range(1, 5) for j in range(1, 5))
 
 
-def write_liggghts(meta, steps, every, out_dir):
+def write_atom_data(meta, out_dir, types):
+    """The packing as a LIGGGHTS/LAMMPS data file (atom_style sphere, density 1)."""
     rows = read_particle_file(meta["file"])
     ys = [r[2] for r in rows]
     rmax = max(r[4] for r in rows)
-    types = {"gouge": 1, "substrate_roughness": 2, "driver_roughness": 3}
+    kind = {"gouge": 1, "substrate_roughness": 2, "driver_roughness": 3}
     data = os.path.join(out_dir, "pack.data")
     with open(data, "w") as f:
-        f.write("LIGGGHTS data file (peer benchmark)\n\n%d atoms\n4 atom types\n\n" % len(rows))
+        f.write("peer benchmark data file\n\n%d atoms\n%d atom types\n\n" % (len(rows), types))
         f.write("0 %.17g xlo xhi\n" % meta["lx"])
         f.write("%.17g %.17g ylo yhi\n" % (min(ys) - 2 * rmax, max(ys) + 2 * rmax))
         f.write("-1 %.17g zlo zhi\n\nAtoms\n\n" % (meta["lz"] + 1))
         for pid, x, y, z, r, g in rows:
-            f.write("%d %d %.17g 1 %.17g %.17g %.17g\n" % (pid + 1, types[g], 2 * r,
+            f.write("%d %d %.17g 1 %.17g %.17g %.17g\n" % (pid + 1, kind[g], 2 * r,
                                                           x % meta["lx"], y, z))
+    return data
+
+
+def write_liggghts(meta, steps, every, out_dir):
+    data = write_atom_data(meta, out_dir, 4)
 
     def kn(i, j):
         if 4 in (i, j):
@@ -360,19 +372,18 @@ def write_liggghts(meta, steps, every, out_dir):
     return path
 
 
-def run_liggghts(args, meta, procs, steps, sample_steps, out_dir):
-    every = sample_steps[1] - sample_steps[0] if len(sample_steps) > 1 else steps
-    inp = write_liggghts(meta, steps, every, out_dir)
+def run_lmp_family(code, inp, procs, sample_steps, meta, out_dir):
+    """Runs LIGGGHTS or LAMMPS (the same command line and log format) and reads its log."""
     layer_pairs = layer_contacts(meta)
-    logf = os.path.join(out_dir, "log.liggghts")
-    run_cmd(mpirun(procs) + ["liggghts", "-in", inp, "-log", logf, "-echo", "none",
+    logf = os.path.join(out_dir, "log." + code)
+    run_cmd(mpirun(procs) + [EXECUTABLE[code], "-in", inp, "-log", logf, "-echo", "none",
                              "-screen", "none"], cwd=out_dir,
             log_path=os.path.join(out_dir, "log.txt"))
     text = open(logf).read()
     m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms",
                   text)
     if not m:
-        raise RuntimeError("LIGGGHTS: no loop time in " + logf)
+        raise RuntimeError(LABEL[code] + ": no loop time in " + logf)
     obs = {}
     header = False
     for line in text.splitlines():
@@ -395,7 +406,57 @@ def run_liggghts(args, meta, procs, steps, sample_steps, out_dir):
             "particles": int(m.group(4)), "obs": obs}
 
 
-RUNNERS = {"gouge": run_gouge, "esys": run_esys, "liggghts": run_liggghts}
+def run_liggghts(args, meta, procs, steps, sample_steps, out_dir):
+    every = sample_steps[1] - sample_steps[0] if len(sample_steps) > 1 else steps
+    inp = write_liggghts(meta, steps, every, out_dir)
+    return run_lmp_family("liggghts", inp, procs, sample_steps, meta, out_dir)
+
+
+# ---------------------------------------------------------------------------------------------
+# LAMMPS (Debian's 20220106): pair_style granular, written as a new user would from its manual
+
+LAMMPS_IN = """\
+# peer benchmark (bench/peers): written by peers.py
+units           si
+atom_style      sphere
+atom_modify     map array
+boundary        p f f
+newton          off
+comm_modify     vel yes
+processors      * 1 1
+read_data       {data}
+neighbor        {skin} bin
+neigh_modify    delay 0 every 1 check yes
+# types: 1 gouge, 2 bottom layer, 3 top layer. hooke: F_n = kn delta, no damping (eta 0);
+# linear_history: Cundall-Strack spring, kept at its length when it is rotated, capped at mu F_n.
+pair_style      granular
+pair_coeff      1 1 hooke {kn} 0.0 tangential linear_history {ks} 0.0 {mu_gouge}
+pair_coeff      1 2 hooke {kn} 0.0 tangential linear_history {ks} 0.0 {mu_block}
+pair_coeff      1 3 hooke {kn} 0.0 tangential linear_history {ks} 0.0 {mu_block}
+pair_coeff      2 2 hooke {k_block} 0.0 tangential linear_nohistory 0.0 0.0
+pair_coeff      2 3 hooke {k_block} 0.0 tangential linear_nohistory 0.0 0.0
+pair_coeff      3 3 hooke {k_block} 0.0 tangential linear_nohistory 0.0 0.0
+timestep        {dt}
+group           gouge type 1
+group           bottom type 2
+group           top type 3
+fix             zwalls gouge wall/gran granular hooke {k_wall} 0.0 &
+                tangential linear_nohistory 0.0 0.0 zplane 0.0 {lz}
+""" + LMP_FAMILY_TAIL
+
+
+def run_lammps(args, meta, procs, steps, sample_steps, out_dir):
+    every = sample_steps[1] - sample_steps[0] if len(sample_steps) > 1 else steps
+    data = write_atom_data(meta, out_dir, 3)
+    text = LAMMPS_IN.format(data=data, skin=SKIN, kn=KN, ks=KS, mu_gouge=MU_GOUGE,
+                            mu_block=MU_BLOCK, k_block=K_BLOCK, k_wall=K_WALL, dt=DT,
+                            lz="%.17g" % meta["lz"], v=V_TOP, every=every, steps=steps)
+    inp = os.path.join(out_dir, "in.shear")
+    open(inp, "w").write(text)
+    return run_lmp_family("lammps", inp, procs, sample_steps, meta, out_dir)
+
+
+RUNNERS = {"gouge": run_gouge, "esys": run_esys, "liggghts": run_liggghts, "lammps": run_lammps}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -431,7 +492,7 @@ def core_round_trip(args):
 def available(code, args):
     if code == "gouge":
         return os.access(args.dem, os.X_OK), "no executable " + args.dem
-    exe = {"esys": "esysparticle", "liggghts": "liggghts"}[code]
+    exe = EXECUTABLE[code]
     return shutil.which(exe) is not None, exe + " is not installed"
 
 
@@ -515,8 +576,8 @@ def print_table(rows, codes, args):
     print("-+-".join("-" * w for w in width))
     for l in lines:
         print(" | ".join(c.ljust(w) for c, w in zip(l, width)))
-    print("procs: gouge OpenMP threads; LIGGGHTS MPI ranks; ESyS-Particle worker ranks (plus "
-          "its master rank)")
+    print("procs: gouge OpenMP threads; LIGGGHTS and LAMMPS MPI ranks; ESyS-Particle worker "
+          "ranks (plus its master rank)")
     if "esys" in codes and min(args.procs) < ESYS_MIN_WORKERS:
         print("n/a: ESyS-Particle cannot run this periodic packing on fewer than %d workers"
               % ESYS_MIN_WORKERS)
@@ -555,8 +616,9 @@ def sanity(args, codes):
             log("sanity run of %s FAILED: %s" % (LABEL[code], e))
             table[code] = {}
     print()
-    print("sanity check: %d particles, %d steps (t = %g); gouge and LIGGGHTS on one process, "
-          "ESyS-Particle on %d workers" % (meta["particles"], n, n * DT, ESYS_MIN_WORKERS))
+    print("sanity check: %d particles, %d steps (t = %g); gouge, LIGGGHTS and LAMMPS on one "
+          "process, ESyS-Particle on %d workers" % (meta["particles"], n, n * DT,
+                                                     ESYS_MIN_WORKERS))
     print("  Fx, Fy: total force on the top layer; KE: gouge kinetic energy (translation + "
           "rotation); contacts: touching particle pairs (walls excluded)")
     print("%-8s %-14s %14s %14s %12s %10s" % ("step", "code", "Fx_top", "Fy_top", "KE_gouge",
@@ -598,7 +660,7 @@ def main():
     ap.add_argument("--steps", type=int, default=2000, help="steps per timed run (default 2000)")
     ap.add_argument("--repeats", type=int, default=3, help="repeats, median (default 3)")
     ap.add_argument("--procs", default="1,2", help="process/thread counts (default 1,2)")
-    ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys,liggghts")
+    ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys,liggghts,lammps")
     ap.add_argument("--sanity-steps", type=int, default=2000,
                     help="steps of the cross-code sanity run on the smallest size (0: skip)")
     ap.add_argument("--workdir", default=os.path.join(ROOT, "build", "peers"))

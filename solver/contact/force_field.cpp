@@ -1,5 +1,7 @@
 #include "contact/force_field.hpp"
 
+#include "contact/pair_batch.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -60,24 +62,6 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
 // and every sum runs in pair order, so results do not depend on the batching. An open pair (about
 // a third of the list) costs only its distance test: it exerts nothing, and its history and
 // partner share were zeroed when it opened.
-constexpr int batch = 64;
-
-struct PairBatch {
-    int count = 0;               // touching pairs in this batch
-    alignas(64) Index k[batch];  // their pair indices, ascending
-    // inputs
-    alignas(64) double dx[batch], dy[batch], dz[batch], ri[batch], rj[batch];
-    alignas(64) double vx[batch], vy[batch], vz[batch];  // v_i - v_j
-    alignas(64) double wix[batch], wiy[batch], wiz[batch], wjx[batch], wjy[batch], wjz[batch];
-    alignas(64) double kn[batch], ks[batch], mu_s[batch], mu_d[batch];
-    // contact history in, then out
-    alignas(64) double sx[batch], sy[batch], sz[batch], sliding[batch];
-    // outputs: state, force on i, torques on i and j (zeros for an open pair)
-    alignas(64) double state[batch];  // PairState as a number: apart 0, sticking 1, slipping 2
-    alignas(64) double fx[batch], fy[batch], fz[batch];
-    alignas(64) double tix[batch], tiy[batch], tiz[batch], tjx[batch], tjy[batch], tjz[batch];
-};
-
 // (The batch stages stay out of line so that a profile can tell them apart; one call per 64
 // pairs costs nothing.)
 
@@ -152,55 +136,6 @@ gather_batch(const Particles& p,
     }
 }
 
-template <bool radius_scaling>  // a template parameter: a run-time flag blocks vectorisation
-[[gnu::noinline]] void evaluate_batch(double dt, PairBatch& b) {
-    const int count = b.count;
-#pragma omp simd
-    for (int q = 0; q < count; ++q) {
-        const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
-        const double sum = b.ri[q] + b.rj[q];
-        const double dist2 = dx * dx + dy * dy + dz * dz;
-        const bool touching = dist2 < sum * sum;
-        const double dist = std::sqrt(dist2);
-        const double inv_dist = 1.0 / dist;
-        const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
-        // The contact point splits the centre line in the ratio of the radii:
-        // it sits at x_i + a_i = x_j - a_j.
-        const double inv_sum = 1.0 / sum;
-        const double ci = b.ri[q] * inv_sum, cj = b.rj[q] * inv_sum;
-        const double aix = ci * dx, aiy = ci * dy, aiz = ci * dz;
-        const double ajx = cj * dx, ajy = cj * dy, ajz = cj * dz;
-        const double wix = b.wix[q], wiy = b.wiy[q], wiz = b.wiz[q];
-        const double wjx = b.wjx[q], wjy = b.wjy[q], wjz = b.wjz[q];
-        // Relative velocity of the contact points: v_i + w_i x a_i - (v_j + w_j x (-a_j)).
-        const double vrx = b.vx[q] + (wiy * aiz - wiz * aiy) + (wjy * ajz - wjz * ajy);
-        const double vry = b.vy[q] + (wiz * aix - wix * aiz) + (wjz * ajx - wjx * ajz);
-        const double vrz = b.vz[q] + (wix * aiy - wiy * aix) + (wjx * ajy - wjy * ajx);
-        const double vn = nx * vrx + ny * vry + nz * vrz;
-        const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
-        const double scale = radius_scaling ? sum * 0.25 : 1.0;
-        double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], sliding = b.sliding[q];
-        double fn, ftx, fty, ftz;
-        hooke_cundall_strack(b.kn[q], b.ks[q], b.mu_s[q], b.mu_d[q], nx, ny, nz, sum - dist, vtx,
-                             vty, vtz, dt, scale, sx, sy, sz, sliding, fn, ftx, fty, ftz);
-        // An open contact forgets its spring and exerts nothing.
-        b.state[q] = touching ? (sliding != 0.0 ? 2.0 : 1.0) : 0.0;
-        b.sx[q] = touching ? sx : 0.0;
-        b.sy[q] = touching ? sy : 0.0;
-        b.sz[q] = touching ? sz : 0.0;
-        b.sliding[q] = touching ? sliding : 0.0;
-        b.fx[q] = touching ? -fn * nx + ftx : 0.0;
-        b.fy[q] = touching ? -fn * ny + fty : 0.0;
-        b.fz[q] = touching ? -fn * nz + ftz : 0.0;
-        b.tix[q] = touching ? aiy * ftz - aiz * fty : 0.0;
-        b.tiy[q] = touching ? aiz * ftx - aix * ftz : 0.0;
-        b.tiz[q] = touching ? aix * fty - aiy * ftx : 0.0;
-        b.tjx[q] = touching ? ajy * ftz - ajz * fty : 0.0;
-        b.tjy[q] = touching ? ajz * ftx - ajx * ftz : 0.0;
-        b.tjz[q] = touching ? ajx * fty - ajy * ftx : 0.0;
-    }
-}
-
 [[gnu::noinline]] void scatter_batch(Particles& p, PairList& pairs, const PairBatch& b,
                                      ForceWorkspace& ws) {
     for (int q = 0; q < b.count; ++q) {
@@ -240,8 +175,8 @@ void pair_forces(Particles& p,
     }
     PairBatch b;
     const Index end = pairs.owner_begin(hi);
-    for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += batch) {
-        const int count = static_cast<int>(std::min<Index>(batch, end - k0));
+    for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += pair_batch_size) {
+        const int count = static_cast<int>(std::min<Index>(pair_batch_size, end - k0));
         select_touching(p, pairs, k0, count, b, ws);
         gather_batch(p, material, pairs, b);
         if (radius_scaling)
