@@ -200,6 +200,13 @@ void Store::reset_interrupted() {
     c_.exec("UPDATE runs SET state = 'pending' WHERE state = 'running'");
 }
 
+int Store::retry_failed() {
+    Statement count(c_, "SELECT count(*) FROM runs WHERE state = 'failed'");
+    const int n = count.step() ? static_cast<int>(count.integer(0)) : 0;
+    if (n > 0) c_.exec("UPDATE runs SET state = 'pending', attempts = 0 WHERE state = 'failed'");
+    return n;
+}
+
 void Store::set_fork_point(const ForkPoint& f) {
     Statement s(c_, "INSERT OR REPLACE INTO fork_points (reference_id, vibration_index, t_prime, "
                     "fork_time, checkpoint, mu, shear_stress) VALUES (?, ?, ?, ?, ?, ?, ?)");

@@ -74,6 +74,9 @@ public:
                    const std::optional<Measures>& m);
     void mark_failed(const std::string& id, const std::string& error, bool retry);
     void reset_interrupted();  // 'running' rows of a dead process go back to 'pending'
+    // 'failed' rows go back to 'pending' with a fresh count of attempts (a new run or resume
+    // retries them: the disk may have been freed); returns how many.
+    int retry_failed();
 
     void set_fork_point(const ForkPoint& f);
     std::optional<ForkPoint> fork_point(const std::string& reference_id, int index);

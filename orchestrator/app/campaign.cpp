@@ -95,6 +95,8 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
     const int id =
         store.ensure_campaign(spec.name, fs::absolute(file).string(), hash, spec.canonical.dump());
     store.reset_interrupted();
+    if (const int failed = store.retry_failed(); failed > 0)
+        std::cerr << "[info] retrying " << failed << " run(s) that failed before\n";
     for (const auto& row : plan::plan_runs(spec)) store.add_run(id, row);
 
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -113,6 +115,9 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
     f->shutdown();
     std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.blocked
               << " not run\n";
+    if (o.failed > 0 || o.blocked > 0)
+        std::cerr << "[info] once the cause is fixed, `campaign resume " << layout.dir
+                  << "` retries the failed runs and continues\n";
     if (o.particle_steps > 0)
         std::cerr << "[info] cost: " << o.particle_steps << " particle-steps; the naive campaign "
                   << "(every perturbed run sheared from the start) needs " << o.naive_particle_steps

@@ -2,6 +2,9 @@
 
 #include "core/errors.hpp"
 
+#include <cerrno>
+#include <cstring>
+
 namespace gouge::h5 {
 
 Handle& Handle::operator=(Handle&& o) noexcept {
@@ -20,6 +23,15 @@ void Handle::reset() {
 }
 
 void silence_errors() {
+    // Before the library's first call: no atexit clean-up. After a failed write (a full disk) the
+    // file cannot be closed, and libhdf5's own close at exit then crashes on it (observed with
+    // Debian's 1.10.8: a segfault in H5F__close_cb after the error was reported). Every file is
+    // closed explicitly, so the clean-up has nothing else to do.
+    static const bool once = [] {
+        H5dont_atexit();
+        return true;
+    }();
+    (void)once;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
@@ -51,8 +63,23 @@ File File::open_read(const std::string& path) {
     return f;
 }
 
+namespace {
+// The system's reason for a failed write, as HDF5 left it in errno ("" if none).
+std::string os_cause() {
+    return errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : std::string();
+}
+}  // namespace
+
+void File::close() {
+    if (!h_.valid()) return;
+    errno = 0;
+    if (H5Fclose(h_.release()) < 0) throw IoError(path_ + ": close failed" + os_cause());
+}
+
 void File::flush() {
-    if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0) throw IoError(path_ + ": flush failed");
+    errno = 0;
+    if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0)
+        throw IoError(path_ + ": flush failed" + os_cause());
 }
 
 void make_group(const File& f, const std::string& path) {

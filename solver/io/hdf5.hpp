@@ -21,6 +21,11 @@ public:
     Handle& operator=(Handle&& o) noexcept;
     ~Handle() { reset(); }
     void reset();
+    hid_t release() {  // the caller closes it now
+        const hid_t id = id_;
+        id_ = -1;
+        return id;
+    }
     hid_t id() const { return id_; }
     bool valid() const { return id_ >= 0; }
 
@@ -38,7 +43,7 @@ public:
     hid_t id() const { return h_.id(); }
     const std::string& path() const { return path_; }
     void flush();
-    void close() { h_.reset(); }
+    void close();  // throws IoError if the last writes fail
 
 private:
     Handle h_;

@@ -97,7 +97,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
                     const Provenance& prov) {
     const std::lock_guard<std::mutex> lock(hdf5_mutex());
     const std::string tmp = path + ".tmp";
-    {
+    try {
         h5::File f = h5::File::create(tmp);
         const Particles& p = sim.p;
         const size_t n = static_cast<size_t>(p.size());
@@ -220,8 +220,11 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         h5::attr(f, "/", "complete", static_cast<std::int64_t>(1));
         f.flush();
         f.close();
+        fsync_path(tmp);
+    } catch (...) {
+        std::remove(tmp.c_str());  // a half-written file keeps no name
+        throw;
     }
-    fsync_path(tmp);
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw IoError(path + ": cannot rename " + tmp + " into place");
     write_xdmf_sidecar(path, static_cast<long>(sim.p.size()), sim.time());

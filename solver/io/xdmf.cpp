@@ -44,7 +44,11 @@ void write_xdmf_sidecar(const std::string& h5_path, long n, double time) {
         item("velocity", "Vector", 3, "/state/velocity");
         item("angular_velocity", "Vector", 3, "/state/angular_velocity");
         out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-        if (!out) throw IoError(path + ": write failed");
+        out.close();
+        if (!out) {
+            std::remove(tmp.c_str());
+            throw IoError(path + ": write failed");
+        }
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw IoError(path + ": cannot rename the XDMF sidecar into place");

@@ -215,6 +215,52 @@ TEST_F(Campaign, ForkCheckpointsGiveTheSameMeasuresAndOnlyTheNeededOnesStay) {
     EXPECT_LE(kept, 6);
 }
 
+// A full disk, for real: a small tmpfs (needs root and a kernel that lets us mount; skipped
+// otherwise). `dem run` and `campaign run` stop with exit 1 and the cause, leave no half-written
+// file, record the failed run as failed; once there is room, a resume gives the undisturbed table.
+TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTable) {
+    const fs::path mnt = *root / "full_disk";
+    fs::create_directories(mnt);
+    run_command("umount " + mnt.string());
+    if (geteuid() != 0 ||
+        run_command("mount -t tmpfs -o size=1500k tmpfs " + mnt.string()).exit_code != 0)
+        GTEST_SKIP() << "cannot mount a small tmpfs here (needs root); full-disk test skipped";
+    auto stray_tmp = [&] {
+        int n = 0;
+        for (const auto& e : fs::recursive_directory_iterator(mnt))
+            n += e.path().extension() == ".tmp";
+        return n;
+    };
+    const std::string dem = std::string(GOUGE_BINARY_DIR) + "/bin/dem";
+    const std::string scene = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
+    run_command("mount -o remount,size=200k " + mnt.string());
+    const CommandResult d =
+        run_command(dem + " run " + scene + " --out " + (mnt / "x.h5").string() + " --threads 1");
+    EXPECT_EQ(d.exit_code, 1) << d.out;
+    EXPECT_NE(d.out.find("No space left on device"), std::string::npos) << d.out;
+    EXPECT_EQ(stray_tmp(), 0);
+    EXPECT_FALSE(fs::exists(mnt / "x.h5"));
+
+    run_command("mount -o remount,size=1500k " + mnt.string());
+    const std::string dir = (mnt / "study").string();
+    const CommandResult r =
+        run_command(bin + " run " + smoke + " --workdir " + dir + " --threads-per-run 1");
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("`campaign resume " + dir + "` retries"), std::string::npos) << r.out;
+    EXPECT_EQ(stray_tmp(), 0);
+    const CommandResult st = run_command(bin + " status " + dir);
+    EXPECT_NE(st.out.find("failed=1"), std::string::npos) << st.out;
+    EXPECT_EQ(st.out.find("running="), std::string::npos) << st.out;
+
+    run_command("mount -o remount,size=30M " + mnt.string());
+    const CommandResult again = run_command(bin + " resume " + dir + " --threads-per-run 1");
+    EXPECT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_NE(again.out.find("retrying 1 run(s)"), std::string::npos) << again.out;
+    EXPECT_EQ(drops(dir), *baseline);
+    run_command("umount " + mnt.string());
+}
+
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
     const fs::path dir = *root / "reference";
     const int fd = ::open((dir / ".lock").c_str(), O_RDWR);
