@@ -196,6 +196,11 @@ void Store::mark_failed(const std::string& id, const std::string& error, bool re
     s.bind_all({std::string(retry ? "pending" : "failed"), error, id}).run();
 }
 
+void Store::mark_pending(const std::string& id) {
+    Statement s(c_, "UPDATE runs SET state = 'pending', progress = 0 WHERE id = ?");
+    s.bind(1, id).run();
+}
+
 void Store::reset_interrupted() {
     c_.exec("UPDATE runs SET state = 'pending' WHERE state = 'running'");
 }

@@ -73,6 +73,7 @@ public:
                    std::int64_t steps, std::int64_t particles, const nlohmann::json& provenance,
                    const std::optional<Measures>& m);
     void mark_failed(const std::string& id, const std::string& error, bool retry);
+    void mark_pending(const std::string& id);  // stopped by a signal: to be run again
     void reset_interrupted();  // 'running' rows of a dead process go back to 'pending'
     // 'failed' rows go back to 'pending' with a fresh count of attempts (a new run or resume
     // retries them: the disk may have been freed); returns how many.

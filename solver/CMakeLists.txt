@@ -1,6 +1,7 @@
 # The solver library: one static library, includes rooted at this folder.
 add_library(gouge_solver STATIC
     core/particles.cpp
+    core/stop.cpp
     neighbor/pair_list.cpp
     neighbor/spatial_order.cpp
     contact/bonds.cpp

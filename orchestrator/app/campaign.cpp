@@ -3,6 +3,7 @@
 
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 #include "db/migrations.hpp"
 #include "db/store.hpp"
 #include "farm/farm.hpp"
@@ -113,6 +114,12 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
               << ")\n";
     const farm::Outcome o = farm::run_campaign(spec, layout, store, *f, std::cerr);
     f->shutdown();
+    if (stop_requested()) {
+        std::cerr << "[info] stopped by " << stop_signal_name() << ": " << o.done
+                  << " runs done, the runs in flight back to pending; `campaign resume "
+                  << layout.dir << "` continues (a reference from its latest checkpoint)\n";
+        return stop_exit_code();
+    }
     std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.blocked
               << " not run\n";
     if (o.failed > 0 || o.blocked > 0)
@@ -264,6 +271,7 @@ int main(int argc, char** argv) {
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     }
+    install_stop_handlers();  // SIGINT / SIGTERM: the runs in flight stop between steps
     CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
     app.require_subcommand(1);
     std::string file, dir, format = "table", what = "friction-drops", sql;

@@ -1,6 +1,7 @@
 #include "farm/executor.hpp"
 
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
@@ -136,6 +137,11 @@ void execute_job(const campaign::Spec& spec, const json& job, int threads, const
     };
     try {
         run_job(spec, job, emit);
+    } catch (const Interrupted& e) {  // a stop signal: the run goes back to pending
+        json ev = job;
+        ev["event"] = "interrupted";
+        ev["error"] = e.what();
+        emit(ev);
     } catch (const ConfigError& e) {
         fail(e.what(), false);
     } catch (const NumericalError& e) {

@@ -21,6 +21,9 @@ public:
     // Events since the last call; waits up to `seconds` for the first one.
     virtual std::vector<nlohmann::json> events(double seconds) = 0;
     virtual void shutdown() = 0;  // after the last job: stop the workers
+    // A stop signal reached the scheduler: ask the jobs in flight to stop between steps (they
+    // report `interrupted`). Local jobs see the process's own stop flag: nothing to do.
+    virtual void interrupt() {}
     virtual std::string describe() const = 0;
 };
 

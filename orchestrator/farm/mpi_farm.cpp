@@ -1,5 +1,6 @@
 #include "farm/mpi_farm.hpp"
 
+#include "core/stop.hpp"
 #include "farm/executor.hpp"
 
 #include <mpi.h>
@@ -12,7 +13,7 @@ namespace gouge::farm {
 
 namespace {
 
-constexpr int tag_job = 1, tag_event = 2, tag_stop = 3;
+constexpr int tag_job = 1, tag_event = 2, tag_stop = 3, tag_interrupt = 4;
 
 void send(const std::string& text, int to, int tag) {
     MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
@@ -62,6 +63,10 @@ public:
         }
         return out;
     }
+    void interrupt() override {
+        for (int r = 1; r < ranks_; ++r)
+            if (!idle_.count(r)) send("interrupt", r, tag_interrupt);
+    }
     void shutdown() override {
         if (stopped_) return;
         stopped_ = true;
@@ -84,12 +89,25 @@ std::unique_ptr<Farm> mpi_farm(int ranks, int threads) {
     return std::make_unique<MpiFarm>(ranks, threads);
 }
 
+namespace {
+// Polled by the step loop of a worker's job (core/stop.hpp): has the scheduler asked it to stop?
+bool scheduler_asks_to_stop() {
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(0, tag_interrupt, MPI_COMM_WORLD, &flag, &st);
+    if (flag) receive(0, tag_interrupt, &st);
+    return flag != 0;
+}
+}  // namespace
+
 void mpi_worker_loop(const campaign::Spec& spec, int threads) {
+    set_stop_poll(scheduler_asks_to_stop);
     while (true) {
         MPI_Status st;
         MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
         const std::string text = receive(0, st.MPI_TAG, &st);
         if (st.MPI_TAG == tag_stop) return;
+        if (st.MPI_TAG == tag_interrupt) continue;  // it came after its job had ended
         const nlohmann::json job = nlohmann::json::parse(text);
         execute_job(spec, job, threads,
                     [](const nlohmann::json& e) { send(e.dump(), 0, tag_event); });

@@ -1,12 +1,14 @@
 #include "farm/scheduler.hpp"
 
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 #include "io/run_file.hpp"
 #include "measure/measures.hpp"
 #include "plan/pick_times.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -256,6 +258,15 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
             return;
         }
         in_flight.erase(key);
+        if (event == "interrupted") {
+            // A worker stopped by its own signal stops the campaign too (else its job would
+            // be started again at once).
+            if (!stop_requested()) request_stop(SIGTERM);
+            log << "[info] " << key << " stopped: " << e.value("error", "") << "\n";
+            if (e.contains("run")) store.mark_pending(e.at("run"));
+            refresh();
+            return;
+        }
         if (event == "failed") {
             const bool transient = e.value("transient", false);
             log << "[error] " << key << " failed: " << e.value("error", "") << "\n";
@@ -334,8 +345,15 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         log.flush();
     };
 
+    bool interrupted = false;
     while (true) {
-        schedule();
+        if (!stop_requested()) {
+            schedule();
+        } else if (!interrupted) {  // a stop signal: the runs in flight stop between steps
+            interrupted = true;
+            log << "[info] stopping: " << in_flight.size() << " run(s) in flight\n";
+            farm.interrupt();
+        }
         if (in_flight.empty()) break;
         for (const json& e : farm.events(1.0)) handle(e);
         status_line(false);

@@ -1,7 +1,8 @@
 // dem: one run of the solver. Thin: parse arguments, call the library, map errors to exit codes
-// (0 ok, 1 run failed, 2 bad input).
+// (0 ok, 1 run failed, 2 bad input, 128 + signal when SIGINT or SIGTERM stopped it).
 
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"
 #include "io/inspect.hpp"
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    install_stop_handlers();
     try {
         if (*run) {
             if (o.scene.empty() == o.restart.empty()) {
@@ -136,6 +138,10 @@ int main(int argc, char** argv) {
         }
         describe_file(file, std::cout);
         return 0;
+    } catch (const Interrupted& e) {
+        std::cerr << "error: " << e.what() << "; " << o.out
+                  << " not written (checkpoints written before it are whole)\n";
+        return stop_exit_code();
     } catch (const ConfigError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 2;

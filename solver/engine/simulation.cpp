@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -181,6 +182,9 @@ void Simulation::advance(std::int64_t steps,
         if (p.inv_mass[i] == 0.0) prescribed.push_back(i);
     speed_limit = 0.05 * (p.size() > 0 ? p.radius.minCoeff() : 1.0) / dt;
     for (std::int64_t s = 0; s < steps; ++s) {
+        if (stop_requested())  // between two steps: the state is whole
+            throw Interrupted("stopped by " + stop_signal_name() + " at step " +
+                              std::to_string(step) + " (t = " + std::to_string(time()) + ")");
         if (integrator == Integrator::symplectic_euler && step % sample_every != 0 &&
             !dense(time())) {
             fused_euler_step();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,6 +120,38 @@ TEST_F(DemCli, RestartContinuesTheRun) {
         run_command(dem + " run --restart " + a + " --out " + b + " --steps 50");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(run_command(dem + " inspect " + b).out.find("step 150"), std::string::npos);
+}
+
+// SIGINT or SIGTERM: the run stops between steps within a second, writes nothing under the final
+// name (no .tmp either), says so, and exits 128 + signal; the checkpoints before it stay whole.
+TEST_F(DemCli, AStopSignalEndsTheRunCleanlyWithoutItsOutput) {
+    json s = small_scene();
+    s["run"]["steps"] = 50000000;  // far longer than the test waits
+    const std::string scene = scene_file(s);
+    for (const char* sig : {"INT", "TERM"}) {
+        const fs::path out = dir / (std::string("stopped_") + sig + ".h5");
+        const auto t0 = std::chrono::steady_clock::now();
+        const CommandResult r =
+            run_command("timeout --preserve-status -s " + std::string(sig) + " 1.5 " + dem +
+                        " run " + scene + " --out " + out.string() + " --checkpoint-every 0.5");
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_EQ(r.exit_code, std::string(sig) == "INT" ? 130 : 143) << r.out;
+        EXPECT_NE(r.out.find(std::string("stopped by SIG") + sig), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("not written"), std::string::npos) << r.out;
+        EXPECT_LT(seconds, 5.0);
+        EXPECT_FALSE(fs::exists(out));
+        int checkpoints = 0;
+        for (const auto& e : fs::directory_iterator(dir)) {
+            EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+            if (e.path().filename().string().rfind("stopped_" + std::string(sig) + "_", 0) == 0 &&
+                e.path().extension() == ".h5") {
+                ++checkpoints;
+                EXPECT_EQ(run_command(dem + " inspect " + e.path().string()).exit_code, 0);
+            }
+        }
+        EXPECT_GT(checkpoints, 0);
+    }
 }
 
 TEST_F(DemCli, UnknownKeyIsRejectedWithFileAndPath) {

@@ -261,6 +261,58 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
     run_command("umount " + mnt.string());
 }
 
+// SIGTERM (or SIGINT) to `campaign run`: the runs in flight stop between steps within seconds and
+// go back to pending, nothing half-written keeps a name, the exit says how to resume; the resume
+// gives the undisturbed table.
+TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
+    const fs::path dir = *root / "stopped";
+    fs::remove_all(dir);
+    const auto t0 = std::chrono::steady_clock::now();
+    const CommandResult r =
+        run_command("timeout --preserve-status -s TERM 4 " + bin + " run " + smoke + " --workdir " +
+                    dir.string() + " --threads-per-run 1");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.out.find("runs done, 0 failed, 0 not run") != std::string::npos)
+        GTEST_SKIP() << "the study finished before the signal";
+    EXPECT_EQ(r.exit_code, 143) << r.out;
+    EXPECT_NE(r.out.find("stopped by SIGTERM"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("`campaign resume " + dir.string() + "` continues"), std::string::npos)
+        << r.out;
+    EXPECT_LT(seconds, 10.0);
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    const CommandResult st = run_command(bin + " status " + dir.string());
+    EXPECT_EQ(st.out.find("running="), std::string::npos) << st.out;
+    const CommandResult again =
+        run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
+    EXPECT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_EQ(drops(dir), *baseline);
+}
+
+// The same under mpirun: the signal reaches the scheduler (rank 0), which tells the busy worker
+// ranks to stop between steps; the runs in flight go back to pending. (mpirun itself exits at
+// once; the ranks follow within a second or two.)
+TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
+    if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
+    const fs::path dir = *root / "stopped_mpi";
+    fs::remove_all(dir);
+    run_command("timeout --preserve-status -s TERM 4 mpirun --allow-run-as-root --oversubscribe "
+                "-np 2 " +
+                bin + " run " + smoke + " --workdir " + dir.string() + " --threads-per-run 1");
+    std::string st;
+    for (int k = 0; k < 100; ++k) {  // until rank 0 has let go of the folder
+        st = run_command(bin + " status " + dir.string()).out;
+        if (st.find("not running:") != std::string::npos) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_EQ(st.find("running="), std::string::npos) << st;
+    const CommandResult again =
+        run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
+    EXPECT_EQ(again.exit_code, 0) << again.out;
+    EXPECT_EQ(drops(dir), *baseline);
+}
+
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
     const fs::path dir = *root / "reference";
     const int fd = ::open((dir / ".lock").c_str(), O_RDWR);
