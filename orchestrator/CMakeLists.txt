@@ -7,6 +7,7 @@ add_library(gouge_orchestrator STATIC
     measure/measures.cpp
     measure/weakening.cpp
     measure/thresholds.cpp
+    measure/compare.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp

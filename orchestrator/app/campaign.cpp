@@ -11,6 +11,7 @@
 #include "farm/scheduler.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
+#include "measure/compare.hpp"
 #include "measure/thresholds.hpp"
 #include "plan/plan.hpp"
 #include "plan/remaining.hpp"
@@ -249,6 +250,19 @@ int do_query(const std::string& dir, const std::string& what, std::optional<doub
     return 0;
 }
 
+int do_compare(const std::string& a, const std::string& b, const std::vector<std::string>& seeds,
+               const std::string& format) {
+    auto drops = [](const std::string& dir) {
+        db::Connection c(db_of(dir), true);
+        return db::query_friction_drops(c, std::nullopt);
+    };
+    std::vector<db::Table> seed_tables;
+    for (const std::string& s : seeds) seed_tables.push_back(drops(s));
+    std::cout << db::format_table(measure::compare_studies(drops(a), drops(b), seed_tables),
+                                  format);
+    return 0;
+}
+
 int do_report(const std::string& dir) {
     db_of(dir);
     const char* env = std::getenv("GOUGE_REPORTS");
@@ -302,6 +316,17 @@ int main(int argc, char** argv) {
     query->add_option("--format", format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));
     query->add_option("--sql", sql, "a read-only SQL query of your own");
+    std::string dir_b;
+    std::vector<std::string> seeds;
+    auto* compare = app.add_subcommand(
+        "compare", "two campaigns of one study: per pressure and amplitude, the median over the "
+                   "vibration times of every measure and its slope against the shear stress");
+    compare->add_option("dir_a", dir, "campaign folder A (the reference model)")->required();
+    compare->add_option("dir_b", dir_b, "campaign folder B")->required();
+    compare->add_option("--seeds", seeds,
+                        "folders of A's study with other seeds: the spread of each median");
+    compare->add_option("--format", format, "table, csv or json")
+        ->check(CLI::IsMember({"table", "csv", "json"}));
     auto* report = app.add_subcommand("report", "draw the paper's figures into DIR/report");
     report->add_option("dir", dir, "campaign folder")->required();
 
@@ -322,6 +347,8 @@ int main(int argc, char** argv) {
                             format, sql);
         else if (*report)
             code = do_report(dir);
+        else if (*compare)
+            code = do_compare(dir, dir_b, seeds, format);
     } catch (const CLI::ParseError& e) {
         code = app.exit(e) == 0 ? 0 : 2;
     } catch (const ConfigError& e) {

@@ -129,6 +129,19 @@ TEST_F(Campaign, QueryFormatsParseAndTablesExist) {
     EXPECT_EQ(run_command(bin + " query " + (*root / "nowhere").string()).exit_code, 2);
 }
 
+TEST_F(Campaign, CompareOfAStudyWithItselfGivesZeroDifferencesAndAMissingFolderIsBadInput) {
+    const std::string dir = (*root / "reference").string();
+    const CommandResult r = run_command(bin + " compare " + dir + " " + dir + " --format json");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const json rows = json::parse(r.out);
+    EXPECT_GE(rows.size(), 2u * 9u);  // 2 amplitudes x 9 measures at 40 MPa
+    for (const json& row : rows) EXPECT_EQ(row["difference"], 0.0) << row.dump();
+    const CommandResult missing =
+        run_command(bin + " compare " + dir + " " + (*root / "nowhere").string());
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_NE(missing.out.find("not a campaign folder"), std::string::npos) << missing.out;
+}
+
 TEST_F(Campaign, ThresholdsPerTimeAndOverTheMedianAgainstTheTwinFloor) {
     const CommandResult r =
         run_command(bin + " query " + (*root / "reference").string() + " thresholds --format json");

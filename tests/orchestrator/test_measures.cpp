@@ -5,6 +5,8 @@
 // control by a slow drift (two chaotic runs drifting apart).
 
 #include "boundary/drive.hpp"
+#include "core/errors.hpp"
+#include "measure/compare.hpp"
 #include "measure/measures.hpp"
 #include "measure/thresholds.hpp"
 #include "measure/weakening.hpp"
@@ -201,3 +203,74 @@ TEST(Threshold, PerTimeAndOverTheMedianOfTheTimes) {
 }
 
 }  // namespace
+
+namespace {
+// A drop table as db::query_friction_drops gives it: two pressures, `times` vibration times at
+// shear stresses 100 + 10 k, amplitudes 1e-6 and 1e-5 (and the control with a twin, left out),
+// every measure = base + gain * amplitude * stress.
+[[gnu::noinline]] db::Table drop_table(double base, double gain, int times = 3) {
+    db::Table t;
+    t.columns = {"pressure_mpa", "vibration_index", "shear_stress", "amplitude", "twin"};
+    for (const std::string& m : measure::compared_measures()) t.columns.push_back(m);
+    for (double p : {4.0, 40.0})
+        for (int k = 0; k < times; ++k)
+            for (double a : {0.0, 0.0, 1e-6, 1e-5}) {
+                const bool twin = a == 0.0 && t.rows.size() % 4 == 1;
+                const double stress = 100.0 + 10.0 * k;
+                std::vector<db::Value> row;
+                row.reserve(5 + measure::compared_measures().size());
+                row.emplace_back(p);
+                row.emplace_back(static_cast<std::int64_t>(k));
+                row.emplace_back(stress);
+                row.emplace_back(a);
+                if (twin)
+                    row.emplace_back(std::int64_t{1});
+                else
+                    row.emplace_back(nullptr);
+                for (size_t m = 0; m < measure::compared_measures().size(); ++m)
+                    row.emplace_back(base + gain * a * stress);
+                t.rows.push_back(row);
+            }
+    return t;
+}
+
+double column(const db::Table& t, size_t row, const std::string& name) {
+    const size_t c = std::find(t.columns.begin(), t.columns.end(), name) - t.columns.begin();
+    const db::Value& v = t.rows.at(row).at(c);
+    return std::holds_alternative<double>(v) ? std::get<double>(v) : NAN;
+}
+}  // namespace
+
+TEST(Compare, TheSameStudyGivesZeroDifferencesAndTheSlopeAgainstTheStress) {
+    const db::Table a = drop_table(1e-3, 2.0);
+    const db::Table out = measure::compare_studies(a, a, {});
+    // 2 pressures x 2 amplitudes (the control and twins left out) x every measure
+    ASSERT_EQ(out.rows.size(), 4 * measure::compared_measures().size());
+    for (size_t r = 0; r < out.rows.size(); ++r) {
+        EXPECT_EQ(column(out, r, "difference"), 0.0);
+        EXPECT_EQ(column(out, r, "slope_diff"), 0.0);
+        const double amp = column(out, r, "amplitude");
+        EXPECT_NEAR(column(out, r, "slope_a"), 2.0 * amp, 1e-12 * amp);  // d/d(stress)
+        EXPECT_NEAR(column(out, r, "median_a"), 1e-3 + 2.0 * amp * 110.0, 1e-15);
+        EXPECT_TRUE(std::isnan(column(out, r, "seed_spread")));
+    }
+}
+
+TEST(Compare, DifferencesAgainstTheSpreadOfTheSeeds) {
+    const db::Table a = drop_table(1e-3, 2.0), b = drop_table(1.5e-3, 2.0);
+    // seeds: medians 1e-3 (A itself) and 1.2e-3 -> spread 1.414e-4 (sample std)
+    const db::Table out = measure::compare_studies(a, b, {drop_table(1.2e-3, 2.0)});
+    for (size_t r = 0; r < out.rows.size(); ++r) {
+        EXPECT_NEAR(column(out, r, "difference"), 5e-4, 1e-15);
+        const double spread = column(out, r, "seed_spread");
+        EXPECT_NEAR(spread, 2e-4 / std::sqrt(2.0), 1e-15);
+        EXPECT_NEAR(column(out, r, "diff_over_sqrt2_spread"), 5e-4 / (std::sqrt(2.0) * spread),
+                    1e-9);
+    }
+}
+
+TEST(Compare, StudiesWithNoPressureAndAmplitudeInCommonAreRefused) {
+    db::Table a = drop_table(1e-3, 2.0), b = drop_table(1e-3, 2.0);
+    for (auto& row : b.rows) row[0] = 10.0;  // another pressure
+    EXPECT_THROW(measure::compare_studies(a, b, {}), ConfigError);
+}
