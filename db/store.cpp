@@ -174,14 +174,30 @@ void Store::mark_done(const std::string& id, const std::string& output, double s
                         "mu_start, friction_drop, friction_drop_start, stress_drop, "
                         "energy_release, energy_integral, rs_peak, rs_final, rs_ref_peak, "
                         "extension_end, friction_drop_cycle, friction_deficit, "
-                        "energy_release_after, rs_excess_peak, rs_excess_end) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-        s.bind_all({id, m->window_begin, m->window_end, m->mu_start, m->friction_drop,
-                    m->friction_drop_start, m->stress_drop, m->energy_release, m->energy_integral,
-                    m->rs_peak, m->rs_final, m->rs_ref_peak, finite(m->extension_end),
-                    finite(m->friction_drop_cycle), finite(m->friction_deficit),
-                    finite(m->energy_release_after), finite(m->rs_excess_peak),
-                    finite(m->rs_excess_end)})
+                        "energy_release_after, rs_excess_peak, rs_excess_end, next_slip, "
+                        "ref_next_slip, clock_advance) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        s.bind_all({id,
+                    m->window_begin,
+                    m->window_end,
+                    m->mu_start,
+                    m->friction_drop,
+                    m->friction_drop_start,
+                    m->stress_drop,
+                    m->energy_release,
+                    m->energy_integral,
+                    m->rs_peak,
+                    m->rs_final,
+                    m->rs_ref_peak,
+                    finite(m->extension_end),
+                    finite(m->friction_drop_cycle),
+                    finite(m->friction_deficit),
+                    finite(m->energy_release_after),
+                    finite(m->rs_excess_peak),
+                    finite(m->rs_excess_end),
+                    finite(m->next_slip),
+                    finite(m->ref_next_slip),
+                    finite(m->clock_advance)})
             .run();
     }
     Statement s(c_, "UPDATE runs SET state = 'done', output = ?, seconds = ?, steps = ?, "
@@ -228,21 +244,32 @@ std::optional<ForkPoint> Store::fork_point(const std::string& reference_id, int 
     return ForkPoint{reference_id, index, s.real(0), s.real(1), s.real(3), s.real(4), s.text(2)};
 }
 
-Table query_friction_drops(Connection& c, std::optional<double> pressure) {
-    Statement s(c, "SELECT r.pressure_mpa, r.vibration_index, r.t_prime, f.shear_stress, f.mu, "
-                   "r.amplitude, m.friction_drop, m.friction_drop_start, m.stress_drop, "
-                   "m.energy_release, m.rs_peak, r.twin, m.friction_drop_cycle, "
-                   "m.friction_deficit, m.energy_release_after, m.rs_excess_peak, "
-                   "m.rs_excess_end "
-                   "FROM runs r JOIN measures m ON m.run_id = r.id "
-                   "JOIN runs ref ON ref.kind = 'reference' AND ref.pressure_mpa = r.pressure_mpa "
-                   "AND ref.campaign_id = r.campaign_id "
-                   "LEFT JOIN fork_points f ON f.reference_id = ref.id "
-                   "AND f.vibration_index = r.vibration_index "
-                   "WHERE r.kind = 'perturbed' AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
-                   "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude, r.twin");
+namespace {
+// Columns of the perturbed runs (r), their measures (m) and their fork points (f: the reference's
+// shear stress and mu at t'), by pressure, time, amplitude, twin; `where` narrows the runs.
+Table perturbed_with_fork_points(Connection& c, const std::string& columns,
+                                 const std::string& where, std::optional<double> pressure) {
+    Statement s(c, "SELECT " + columns +
+                       " FROM runs r JOIN measures m ON m.run_id = r.id "
+                       "LEFT JOIN fork_points f ON f.reference_id = r.parent "
+                       "AND f.vibration_index = r.vibration_index "
+                       "WHERE r.kind = 'perturbed' " +
+                       where +
+                       " AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+                       "ORDER BY r.pressure_mpa, r.vibration_index, r.amplitude, r.twin");
     s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
     return collect(s);
+}
+}  // namespace
+
+Table query_friction_drops(Connection& c, std::optional<double> pressure) {
+    return perturbed_with_fork_points(
+        c,
+        "r.pressure_mpa, r.vibration_index, r.t_prime, f.shear_stress, f.mu, r.amplitude, "
+        "m.friction_drop, m.friction_drop_start, m.stress_drop, m.energy_release, m.rs_peak, "
+        "r.twin, m.friction_drop_cycle, m.friction_deficit, m.energy_release_after, "
+        "m.rs_excess_peak, m.rs_excess_end",
+        "", pressure);
 }
 
 namespace {
@@ -271,6 +298,14 @@ Table query_weakening(Connection& c, std::optional<double> pressure) {
                               "r.pressure_mpa, r.vibration_index, r.t_prime, r.amplitude, r.twin, "
                               "m.friction_deficit, m.energy_release",
                               pressure);
+}
+
+Table query_clock_advance(Connection& c, std::optional<double> pressure) {
+    return perturbed_with_fork_points(c,
+                                      "r.pressure_mpa, r.vibration_index, r.t_prime, "
+                                      "f.shear_stress, r.amplitude, r.twin, m.next_slip, "
+                                      "m.ref_next_slip, m.clock_advance",
+                                      "AND r.params_json LIKE '%\"clock_advance\"%'", pressure);
 }
 
 Table query_runs(Connection& c) {

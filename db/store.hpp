@@ -40,6 +40,10 @@ struct Measures {
     double energy_release_after = NAN;  // the paper's E summed over the extension
     double rs_excess_peak = NAN;        // max over W + extension of R_s,pert - R_s,ref
     double rs_excess_end = NAN;         // mean of R_s,pert - R_s,ref over the extension
+    // The clock advance (schema 3): runs continued until the reference's next slip.
+    double next_slip = NAN;      // start of this run's first slip after W (W's end on)
+    double ref_next_slip = NAN;  // the same in the reference
+    double clock_advance = NAN;  // ref_next_slip - next_slip
 };
 
 struct ForkPoint {
@@ -98,6 +102,9 @@ Table query_energies(Connection& c, std::optional<double> pressure);
 // Per perturbed run: pressure_mpa, vibration_index, t_prime, amplitude, twin, friction_deficit,
 // energy_release (what the thresholds of orchestrator/measure/thresholds read).
 Table query_weakening(Connection& c, std::optional<double> pressure);
+// Per run continued until the next slip (clock_advance): pressure, time, shear stress, amplitude,
+// twin, next_slip, ref_next_slip, clock_advance.
+Table query_clock_advance(Connection& c, std::optional<double> pressure);
 Table query_runs(Connection& c);
 Table query_sql(Connection& c, const std::string& sql);
 

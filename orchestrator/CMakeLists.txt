@@ -8,6 +8,7 @@ add_library(gouge_orchestrator STATIC
     measure/weakening.cpp
     measure/thresholds.cpp
     measure/compare.cpp
+    measure/slips.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp

@@ -1,7 +1,8 @@
 """The regime of a sheared layer from its mu(t) and K(t): the one definition of a slip.
 
 A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0): it starts at the
-local maximum of mu in the `within` before the drop and ends where mu stops falling; slips closer
+largest mu from `within` before the drop to its bottom (the peak it falls from) and ends where mu
+stops falling; slips closer
 than `merge` (0.1 t0) are one. The K background is the median of K outside slips (from `within`
 before a slip to 0.3 t0 after it); a slip's jump is its peak K over that background.
 docs/regimes.md uses these numbers; scripts/regimes/analyze.py and bench/validate print them.
@@ -24,7 +25,7 @@ def slips(t, mu, drop=DROP, within=WITHIN, merge=MERGE):
         k = i + int(np.argmin(mu[i:j + 1]))
         if mu[i] - mu[k] > drop:
             a0 = max(0, i - w)
-            start = a0 + int(np.argmax(mu[a0:i + 1]))
+            start = a0 + int(np.argmax(mu[a0:k + 1]))  # the peak before the fall
             end = k
             while end + 1 < len(t) and mu[end + 1] <= mu[end]:
                 end += 1

@@ -194,14 +194,17 @@ int do_status(const std::string& dir) {
     db::Store store(db_of(dir), true);
     const auto runs = store.runs();
     std::map<std::string, std::map<std::string, int>> counts;
-    for (const auto& r : runs) ++counts[r.kind][r.state];
+    const bool active = folder_in_use(plan::Layout{dir});
+    // 'running' without a campaign process holding the folder: killed before it could say so
+    // (kill -9, mpirun ending its ranks); a resume continues such runs.
+    for (const auto& r : runs)
+        ++counts[r.kind][r.state == "running" && !active ? "interrupted" : r.state];
     std::cout << dir << ": " << runs.size() << " runs\n";
     for (const auto& [kind, states] : counts) {
         std::cout << "  " << kind << ":";
         for (const auto& [state, n] : states) std::cout << " " << state << "=" << n;
         std::cout << "\n";
     }
-    const bool active = folder_in_use(plan::Layout{dir});
     if (!active && counts.size() && runs.size() &&
         std::any_of(runs.begin(), runs.end(), [](const auto& r) { return r.state != "done"; }))
         std::cout << "  not running: `campaign resume " << dir << "` continues it\n";
@@ -243,9 +246,12 @@ int do_query(const std::string& dir, const std::string& what, std::optional<doub
             measure::thresholds(measure::weakening_rows(db::query_weakening(c, pressure))));
     else if (what == "runs")
         t = db::query_runs(c);
+    else if (what == "clock-advance")
+        t = db::query_clock_advance(c, pressure);
     else
-        throw ConfigError("campaign query: unknown table '" + what +
-                          "' (expected friction-drops, energies, thresholds, runs, or --sql)");
+        throw ConfigError(
+            "campaign query: unknown table '" + what +
+            "' (expected friction-drops, energies, thresholds, clock-advance, runs, or --sql)");
     std::cout << db::format_table(t, format);
     return 0;
 }
@@ -311,7 +317,8 @@ int main(int argc, char** argv) {
     status->add_option("dir", dir, "campaign folder")->required();
     auto* query = app.add_subcommand("query", "tables from the results database");
     query->add_option("dir", dir, "campaign folder")->required();
-    query->add_option("table", what, "friction-drops (default), energies, thresholds, runs");
+    query->add_option("table", what,
+                      "friction-drops (default), energies, thresholds, clock-advance, runs");
     query->add_option("--pressure", pressure, "only this confining pressure (MPa)");
     query->add_option("--format", format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));

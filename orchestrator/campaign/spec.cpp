@@ -24,7 +24,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     if (!r.object(doc, "",
                   {"name", "description", "scene", "pressures_MPa", "consolidation", "shear",
                    "vibration", "amplitudes", "vibration_times", "twins", "twin_nudge", "extension",
-                   "threads_per_run"}))
+                   "threads_per_run", "clock_advance"}))
         r.finish();
     s.name = r.string(doc, "", "name", std::nullopt);
     if (!s.name.empty() && s.name.find_first_of("/\\ ") != std::string::npos)
@@ -198,6 +198,32 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     s.twin_nudge = r.number(doc, "", "twin_nudge", s.twin_nudge, in_range(1e-15, 1e-6, "L0"));
     s.extension = r.number(doc, "", "extension", s.extension, non_negative("t0"));
     s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));
+    const json ca = doc.value("clock_advance", json());
+    if (!ca.is_null() &&
+        r.object(ca, "/clock_advance", {"pressure_MPa", "amplitudes", "margin", "horizon"})) {
+        auto& clock = s.clock;
+        clock.pressure_mpa =
+            r.number(ca, "/clock_advance", "pressure_MPa", std::nullopt, positive("MPa"));
+        if (std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), clock.pressure_mpa) ==
+            s.pressures_mpa.end())
+            r.error("/clock_advance/pressure_MPa", ca.value("pressure_MPa", json()),
+                    "must be one of /pressures_MPa");
+        const json& listed = ca.value("amplitudes", json());
+        if (!listed.is_array() || listed.empty())
+            r.error("/clock_advance/amplitudes", listed,
+                    "must be a non-empty list of the campaign's amplitudes (L0)");
+        for (size_t k = 0; listed.is_array() && k < listed.size(); ++k) {
+            const double a = listed[k].is_number() ? listed[k].get<double>() : -1.0;
+            if (!(a > 0) ||
+                std::find(s.amplitudes.begin(), s.amplitudes.end(), a) == s.amplitudes.end())
+                r.error("/clock_advance/amplitudes/" + std::to_string(k), listed[k],
+                        "must be one of /amplitudes (> 0)");
+            else
+                clock.amplitudes.push_back(a);
+        }
+        clock.margin = r.number(ca, "/clock_advance", "margin", clock.margin, positive("t0"));
+        clock.horizon = r.number(ca, "/clock_advance", "horizon", clock.horizon, positive("t0"));
+    }
     r.finish();
 
     for (const char* key : {"substrate_outer", "driver_outer"}) {

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +42,23 @@ struct TimesRule {
     double after = 0.0;  // earliest t' as time after the start of shear (t0)
 };
 
+// The clock advance at stick-slip (optional): at one pressure, the perturbed runs of these
+// amplitudes and the control's twins continue past the extension until `margin` after the
+// reference's next slip (when it comes within `horizon` of the extension's end), and record when
+// their own next slip came (db/README.md). The control is the reference bit for bit: its advance
+// is 0 without running it longer.
+struct ClockAdvance {
+    double pressure_mpa = NAN;       // NaN: off
+    std::vector<double> amplitudes;  // L0, each one of the campaign's amplitudes
+    double margin = 0.2;             // t0 past the reference's next slip
+    double horizon = 1.0;            // t0 past the extension at most
+    bool covers(double pressure, double amplitude, bool twin) const {
+        return std::abs(pressure - pressure_mpa) < 1e-9 &&
+               (twin ||
+                std::find(amplitudes.begin(), amplitudes.end(), amplitude) != amplitudes.end());
+    }
+};
+
 struct Spec {
     std::string name, description;
     std::string file;      // where it was read from
@@ -58,7 +77,8 @@ struct Spec {
     double twin_nudge = 1e-12;  // L0
     double extension = 0.1;     // t0 every perturbed run continues past the window W
     int threads_per_run = 0;    // 0: cores / jobs
-    nlohmann::json canonical;   // the whole spec, canonical, for hashing
+    ClockAdvance clock;
+    nlohmann::json canonical;  // the whole spec, canonical, for hashing
 };
 
 Spec read_spec(const std::string& path);

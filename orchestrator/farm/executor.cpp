@@ -115,7 +115,8 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
             plan::vibration_patch(spec, job.at("amplitude"), t_prime, job.value("twin", 0));
         apply_drive_patch(r.sim, patch, "vibration patch");
         r.scene["drive_patches"].push_back({{"time", r.sim.time()}, {"patch", patch}});
-        req.steps = steps_until(r.sim, plan::run_end(spec, t_prime));
+        // A clock-advance run goes on to the scheduler's `until` (past the reference's next slip).
+        req.steps = steps_until(r.sim, job.value("until", plan::run_end(spec, t_prime)));
         const Provenance prov = current_provenance(r.scene, job.at("run"));
         const RunSummary s = execute_run(r.sim, r.scene, prov, req);
         emit(result_of(job, r.sim, s, prov));

@@ -4,6 +4,7 @@
 #include "core/stop.hpp"
 #include "io/run_file.hpp"
 #include "measure/measures.hpp"
+#include "measure/slips.hpp"
 #include "plan/pick_times.hpp"
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <unistd.h>
 
@@ -25,8 +27,14 @@ struct PressureState {
     double p = 0;
     size_t index = 0;
     std::string consolidate, reference;
-    std::vector<double> t_prime;  // absolute, once known
+    std::vector<double> t_prime;             // absolute, once known
+    std::optional<Series> reference_series;  // read once, for the clock advance
 };
+
+bool continues_to_next_slip(const db::RunRow& r) {
+    const json p = json::parse(r.params_json, nullptr, false);
+    return p.is_object() && p.contains("clock_advance");
+}
 
 // The amplitude-0 run without a nudge: bit for bit the reference, and what the others are
 // measured against.
@@ -160,6 +168,12 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         return true;
     };
 
+    auto reference_series = [&](PressureState& ps) -> const Series& {
+        if (!ps.reference_series)
+            ps.reference_series = read_series(layout.absolute(rows.at(ps.reference).output));
+        return *ps.reference_series;
+    };
+
     auto fork_ready = [&](const PressureState& ps, int i) {
         const auto f = store.fork_point(ps.reference, i);
         return f && fs::exists(layout.absolute(f->checkpoint));
@@ -231,16 +245,21 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                     if (r.state != "pending" || in_flight.count(id)) continue;
                     // Every other run is measured against the control: it goes first.
                     if (!is_control(r) && (!control || control->state != "done")) continue;
-                    submit({{"kind", "perturbed"},
-                            {"run", id},
-                            {"pressure", ps.p},
-                            {"start", layout.absolute(f->checkpoint)},
-                            {"amplitude", *r.amplitude},
-                            {"twin", r.twin.value_or(0)},
-                            {"t_prime", ps.t_prime[i]},
-                            {"index", i},
-                            {"out", layout.run_file(id)}},
-                           id);
+                    json job = {
+                        {"kind", "perturbed"},       {"run", id},
+                        {"pressure", ps.p},          {"start", layout.absolute(f->checkpoint)},
+                        {"amplitude", *r.amplitude}, {"twin", r.twin.value_or(0)},
+                        {"t_prime", ps.t_prime[i]},  {"index", i},
+                        {"out", layout.run_file(id)}};
+                    if (continues_to_next_slip(r)) {
+                        // Until `margin` after the reference's next slip (if it slips again).
+                        const double t_slip = measure::next_slip(
+                            reference_series(ps), plan::window_end(spec, ps.t_prime[i]));
+                        const double end = plan::run_end(spec, ps.t_prime[i]);
+                        if (std::isfinite(t_slip) && t_slip <= end + spec.clock.horizon)
+                            job["until"] = std::max(end, t_slip + spec.clock.margin);
+                    }
+                    submit(job, id);
                 }
             }
         }
@@ -314,6 +333,16 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
             m = measure::compare(pert, control, plan::window_begin(spec, t_prime),
                                  plan::window_end(spec, t_prime), row.pressure_mpa * 150.0,
                                  plan::run_end(spec, t_prime), 1.0 / spec.vibration.frequency);
+            if (continues_to_next_slip(row)) {
+                PressureState* ps = nullptr;
+                for (auto& q : pressures)
+                    if (q.reference == *row.parent) ps = &q;
+                // After W: during it mu swings with the vibration itself (reversibly).
+                const double from = plan::window_end(spec, t_prime);
+                m->next_slip = measure::next_slip(pert, from);
+                if (ps) m->ref_next_slip = measure::next_slip(reference_series(*ps), from);
+                m->clock_advance = m->ref_next_slip - m->next_slip;
+            }
         }
         json prov = e.value("provenance", json::object());
         prov["time_end"] = e.value("time_end", NAN);

@@ -70,6 +70,9 @@ std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
                     qp["twin"] = *q.twin;
                     qp["nudge"] = twin_nudge(spec, *q.twin);
                 }
+                if (spec.clock.covers(p, *q.amplitude, twin))
+                    qp["clock_advance"] = {{"margin", spec.clock.margin},
+                                           {"horizon", spec.clock.horizon}};
                 q.params_json = qp.dump();
                 q.id = canonical_hash(qp) + canonical_hash(json{{"salt", qp}});
                 rows.push_back(q);

@@ -32,6 +32,17 @@ json drops(const fs::path& dir) {
     return json::parse(r.out);
 }
 
+// The smoke campaign with `patch` merged in, written to DIR/NAME (the scene by absolute path).
+fs::path smoke_variant(const fs::path& dir, const std::string& name, const json& patch) {
+    fs::create_directories(dir);
+    json spec = json::parse(std::ifstream(smoke));
+    spec["scene"] = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
+    spec.merge_patch(patch);
+    const fs::path file = dir / name;
+    std::ofstream(file) << spec.dump(1);
+    return file;
+}
+
 class Campaign : public ::testing::Test {
 protected:
     // ctest runs every test in its own process: the uninterrupted baseline lives in the build
@@ -204,12 +215,8 @@ TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
 TEST_F(Campaign, ForkCheckpointsGiveTheSameMeasuresAndOnlyTheNeededOnesStay) {
     const fs::path dir = *root / "fork_checkpoints";
     fs::remove_all(dir);
-    fs::create_directories(dir);
-    json spec = json::parse(std::ifstream(smoke));
-    spec["scene"] = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
-    spec["shear"]["fork_checkpoint_every"] = 0.05;  // checkpoint_every is 0.2
-    const fs::path file = dir / "smoke_dense.json";
-    std::ofstream(file) << spec.dump(1);
+    const fs::path file =  // checkpoint_every is 0.2
+        smoke_variant(dir, "smoke_dense.json", {{"shear", {{"fork_checkpoint_every", 0.05}}}});
     const CommandResult r = run_command(bin + " run " + file.string() + " --workdir " +
                                         (dir / "study").string() + " --threads-per-run 1");
     ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -305,7 +312,8 @@ TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
 
 // The same under mpirun: the signal reaches the scheduler (rank 0), which tells the busy worker
 // ranks to stop between steps; the runs in flight go back to pending. (mpirun itself exits at
-// once; the ranks follow within a second or two.)
+// once and may end the ranks before rank 0 has recorded that: status then shows the run as
+// interrupted, not running, and the resume continues it all the same.)
 TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
     if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
     const fs::path dir = *root / "stopped_mpi";
@@ -324,6 +332,35 @@ TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
         run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
     EXPECT_EQ(again.exit_code, 0) << again.out;
     EXPECT_EQ(drops(dir), *baseline);
+}
+
+// clock_advance on the smoke study, whose short reference does not slip again after the
+// vibration times: the chosen runs and the twins carry the option (and the query lists them), the
+// reference has no next slip, so no run goes on longer and every measure is the undisturbed one.
+TEST_F(Campaign, ClockAdvanceRunsAreListedAndWithoutANextSlipChangeNothing) {
+    const fs::path dir = *root / "clock";
+    fs::remove_all(dir);
+    const fs::path file =
+        smoke_variant(dir, "smoke_clock.json",
+                      {{"clock_advance", {{"pressure_MPa", 40}, {"amplitudes", {1e-4}}}}});
+    const CommandResult r = run_command(bin + " run " + file.string() + " --workdir " +
+                                        (dir / "study").string() + " --threads-per-run 1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const CommandResult q =
+        run_command(bin + " query " + (dir / "study").string() + " clock-advance --format json");
+    ASSERT_EQ(q.exit_code, 0) << q.out;
+    const json rows = json::parse(q.out);
+    ASSERT_EQ(rows.size(), 4u) << q.out;  // 2 times x (1e-4 and the twin)
+    for (const json& row : rows) {
+        EXPECT_TRUE(row["amplitude"] == 1e-4 || row["twin"] == 1) << row.dump();
+        EXPECT_TRUE(row["ref_next_slip"].is_null()) << row.dump();
+    }
+    auto measures_of = [](json table) {
+        for (json& row : table)
+            for (const char* key : {"run_id", "id", "run", "seconds"}) row.erase(key);
+        return table;
+    };
+    EXPECT_EQ(measures_of(drops(dir / "study")), measures_of(*baseline));
 }
 
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
@@ -379,7 +416,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "/shear/velocity = 0: must be > 0 (L0/t0)"},
         BadCase{"twins", R"({"twins": 1.5})", "/twins = 1.5: must be an integer"},
         BadCase{"many_twins", R"({"twins": 11})", "/twins = 11: must be an integer in [0, 10]"},
-        BadCase{"extension", R"({"extension": -0.1})", "/extension = -0.1: must be >= 0 (t0)"}),
+        BadCase{"extension", R"({"extension": -0.1})", "/extension = -0.1: must be >= 0 (t0)"},
+        BadCase{"clock_pressure", R"({"clock_advance": {"pressure_MPa": 4, "amplitudes": [1e-5]}})",
+                "/clock_advance/pressure_MPa = 4: must be one of /pressures_MPa"},
+        BadCase{"clock_amplitude",
+                R"({"clock_advance": {"pressure_MPa": 40, "amplitudes": [3e-5]}})",
+                "/clock_advance/amplitudes/0 = 3e-05: must be one of /amplitudes"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 }  // namespace

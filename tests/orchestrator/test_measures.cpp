@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "measure/compare.hpp"
 #include "measure/measures.hpp"
+#include "measure/slips.hpp"
 #include "measure/thresholds.hpp"
 #include "measure/weakening.hpp"
 #include "observe/series.hpp"
@@ -273,4 +274,38 @@ TEST(Compare, StudiesWithNoPressureAndAmplitudeInCommonAreRefused) {
     db::Table a = drop_table(1e-3, 2.0), b = drop_table(1e-3, 2.0);
     for (auto& row : b.rows) row[0] = 10.0;  // another pressure
     EXPECT_THROW(measure::compare_studies(a, b, {}), ConfigError);
+}
+
+// The one slip definition (docs/regimes.md): a drop of mu > 0.01 within 0.05 t0, from the
+// largest mu just before it to where mu stops falling; slips < 0.1 t0 apart are one.
+TEST(Slips, ASawtoothSlipsAtItsPeaksAndAWiggleBelowTheDropDoesNot) {
+    std::vector<double> t, mu, wiggle;
+    for (int k = 0; k <= 3000; ++k) {  // 3 t0 sampled every 1e-3 t0
+        const double tk = k * 1e-3, phase = std::fmod(tk, 1.0);
+        t.push_back(tk);
+        // stick: rises 0.40 -> 0.46 over 0.98 t0, then falls 0.06 in 0.02 t0
+        mu.push_back(phase < 0.98 ? 0.40 + 0.06 * phase / 0.98
+                                  : 0.46 - 0.06 * (phase - 0.98) / 0.02);
+        wiggle.push_back(0.43 + 0.004 * std::sin(2 * std::numbers::pi * 50 * tk));
+    }
+    const auto events = measure::slips(t, mu);
+    ASSERT_EQ(events.size(), 3u);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(events[k].first, k + 0.98, 1.5e-3) << k;  // starts at the peak
+        EXPECT_NEAR(events[k].second, k + 1.0, 1.5e-3) << k;  // ends at the bottom
+    }
+    EXPECT_TRUE(measure::slips(t, wiggle).empty());  // swings of 0.008 are no slip
+
+    // Dense in one part, sparse in another: the windows are in time, the onsets the same.
+    std::vector<double> ts, mus;
+    for (size_t k = 0; k < t.size(); ++k)
+        if (t[k] < 1.5 || k % 10 == 0) ts.push_back(t[k]), mus.push_back(mu[k]);
+    const auto sparse = measure::slips(ts, mus);
+    ASSERT_EQ(sparse.size(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(sparse[k].first, events[k].first, 1.1e-2) << k;
+
+    Series s({"time", "mu"});
+    for (size_t k = 0; k < t.size(); ++k) s.append({t[k], mu[k]});
+    EXPECT_NEAR(measure::next_slip(s, 1.2), 1.98, 1.5e-3);
+    EXPECT_TRUE(std::isnan(measure::next_slip(s, 2.99)));
 }
