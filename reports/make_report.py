@@ -553,6 +553,50 @@ def fig_energy_vs_stress(c, out, events, pressures, fit):
     return out.save_figure(fig, "fig10_energy_vs_stress_drop")
 
 
+def fig_clock_advance(out, events):
+    """The advance of the next slip after W against the amplitude, per vibration time (coloured
+    by its shear-stress level), with the twins' spread as the chaos band (db/README.md)."""
+    clock = [e for e in events if finite(e.get("ref_next_slip"))]
+    if not any(e.get("ref_next_slip") is not None for e in events):
+        raise Skip("no clock-advance runs (the campaign has no clock_advance)")
+    if not clock:
+        raise Skip("the reference does not slip again within the horizon after any vibration "
+                   "time")
+    pressures = sorted({e["pressure_mpa"] for e in clock})
+    fig, axes = plt.subplots(1, len(pressures), figsize=(5.6 * len(pressures), 4.4),
+                             squeeze=False)
+    for ax, p in zip(axes[0], pressures):
+        mine = [e for e in clock if e["pressure_mpa"] == p]
+        twins = [e["clock_advance"] for e in mine if e.get("twin") and finite(e["clock_advance"])]
+        spread = float(np.sqrt(np.mean(np.square(twins)))) if twins else float("nan")
+        if finite(spread):
+            ax.axhspan(-3 * spread, 3 * spread, color="0.85", zorder=0,
+                       label="3 × twins' RMS advance (%d twins)" % len(twins))
+        levels = [e["tau_level"] for e in mine if finite(e["tau_level"])]
+        norm = Normalize(min(levels), max(levels)) if levels else Normalize(0, 1)
+        cmap = plt.get_cmap("viridis")
+        for e in mine:
+            if e.get("twin") or not e["amplitude"] > 0 or not finite(e["clock_advance"]):
+                continue
+            ax.plot(e["amplitude"], e["clock_advance"], "o", ms=5,
+                    color=cmap(norm(e["tau_level"])) if finite(e["tau_level"]) else "k")
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xscale("log")
+        ax.set_xlabel("vibration amplitude A (L0)")
+        ax.set_ylabel("advance of the next slip (t0)")
+        ax.set_title("σn = %s" % fmt_p(p))
+        if levels:
+            fig.colorbar(ScalarMappable(norm=Normalize(min(levels) / MPA_TO_MODEL,
+                                                       max(levels) / MPA_TO_MODEL), cmap=cmap),
+                         ax=ax, label="shear-stress level τ(t′) (MPa)")
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    files = out.save_figure(fig, "fig_clock_advance")
+    return files, ("Clock advance — the reference's next slip after W minus the perturbed run's "
+                   "(> 0: the slip came early), against the amplitude, coloured by the "
+                   "shear-stress level at t′; grey: 3 × the twins' RMS advance (the chaos floor).")
+
+
 def r_id(run):
     return run["id"][:12]
 
@@ -654,6 +698,8 @@ def build(folder, outdir):
                        "log E = a + b log Δτ: b = %.3f ± %.2g (n = %d)."
                        % (fit["b"], fit["b_err"], fit["n"]))
     attempt("Fig. 10 — energy release vs shear-stress drop", f10)
+
+    attempt("Clock advance of the next slip", lambda: fig_clock_advance(out, events))
 
     summary = _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected)
     summary["weakening_threshold"] = {("%g" % p): w for p, w in weak.items()}
