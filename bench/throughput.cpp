@@ -26,10 +26,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 using namespace gouge;
@@ -42,6 +44,14 @@ std::vector<long> parse_list(const std::string& s) {
     std::stringstream ss(s);
     for (std::string item; std::getline(ss, item, ',');) out.push_back(std::stol(item));
     return out;
+}
+
+// Resident memory of this process (bytes), from /proc/self/statm.
+double resident_bytes() {
+    std::ifstream statm("/proc/self/statm");
+    double pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
 double median(std::vector<double> v) {
@@ -224,7 +234,7 @@ int main(int argc, char** argv) {
     std::printf("%-10s %-8s %-8s", "particles", "pairs", "contacts");
     for (long t : threads) std::printf(" %13ldT", t);
     if (threads.size() > 1) std::printf(" %5ldT / %ldT", threads.back(), threads.front());
-    std::printf("\n");
+    std::printf(" %10s %10s\n", "bytes/p", "build ms");
     // One case per size, or per tile factor of the first size's packing.
     std::vector<std::pair<long, long>> cases;  // (size, copies)
     if (tiles.empty())
@@ -233,8 +243,21 @@ int main(int argc, char** argv) {
         for (long t : tiles) cases.emplace_back(sizes.front(), t);
     for (const auto& [target, copies] : cases) {
         const std::string file = consolidated(scene, cache, target);
-        // Built once per case, and copied for every repeat.
+        // Built once per case, and copied for every repeat. Its resident bytes per particle (the
+        // state, the bonds and the pair list with its history) and one pair-list build, timed.
+        const double rss_before = resident_bytes();
         const Simulation base = packing(file, static_cast<int>(copies));
+        const double bytes_per_particle =
+            (resident_bytes() - rss_before) / static_cast<double>(base.p.size());
+        double build_ms = 0;
+        {
+            Simulation probe = base;
+            const auto start = std::chrono::steady_clock::now();
+            probe.rebuild_pairs();
+            build_ms =
+                1e3 *
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
         std::vector<std::vector<double>> rate(threads.size());
         long n = 0, pairs = 0, contacts = 0;
         for (int r = 0; r < repeats; ++r) {
@@ -256,7 +279,7 @@ int main(int argc, char** argv) {
         std::printf("%-10ld %-8ld %-8ld", n, pairs, contacts);
         for (const auto& r : rate) std::printf(" %14.4g", median(r));
         if (threads.size() > 1) std::printf(" %12.2f", median(rate.back()) / median(rate.front()));
-        std::printf("\n");
+        std::printf(" %10.0f %10.1f\n", bytes_per_particle, build_ms);
     }
     std::printf("particle-steps per second, median of %d repeats of %ld steps each\n", repeats,
                 steps);

@@ -557,8 +557,6 @@ def fig_clock_advance(out, events):
     """The advance of the next slip after W against the amplitude, per vibration time (coloured
     by its shear-stress level), with the twins' spread as the chaos band (db/README.md)."""
     clock = [e for e in events if finite(e.get("ref_next_slip"))]
-    if not any(e.get("ref_next_slip") is not None for e in events):
-        raise Skip("no clock-advance runs (the campaign has no clock_advance)")
     if not clock:
         raise Skip("the reference does not slip again within the horizon after any vibration "
                    "time")
@@ -699,7 +697,8 @@ def build(folder, outdir):
                        % (fit["b"], fit["b_err"], fit["n"]))
     attempt("Fig. 10 — energy release vs shear-stress drop", f10)
 
-    attempt("Clock advance of the next slip", lambda: fig_clock_advance(out, events))
+    if any('"clock_advance"' in (e.get("params_json") or "") for e in events):
+        attempt("Clock advance of the next slip", lambda: fig_clock_advance(out, events))
 
     summary = _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected)
     summary["weakening_threshold"] = {("%g" % p): w for p, w in weak.items()}

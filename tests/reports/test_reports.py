@@ -34,7 +34,7 @@ sys.path.insert(0, ROOT)
 from reports.fit import power_law_fit  # noqa: E402
 
 MIGRATIONS = [os.path.join(ROOT, "db", "migrations", f)
-              for f in ("0001_init.sql", "0002_weakening.sql")]
+              for f in ("0001_init.sql", "0002_weakening.sql", "0003_clock_advance.sql")]
 MAKE_REPORT = os.path.join(ROOT, "reports", "make_report.py")
 MPA = 150.0
 
@@ -43,7 +43,7 @@ VIB_TIMES = {4.0: [1.5, 2.5, 3.5], 40.0: [1.2, 2.5, 3.8]}
 EXPECTED_FIGURES = ["fig2_psd", "fig3_4_reference_p4MPa", "fig3_4_reference_p40MPa",
                     "fig5_window_p4MPa", "fig5_window_p40MPa", "fig6_drop_vs_amplitude",
                     "fig7_drop_vs_level", "fig8_energy_vs_amplitude",
-                    "fig10_energy_vs_stress_drop"]
+                    "fig10_energy_vs_stress_drop", "fig_clock_advance"]
 
 
 # --- synthetic campaign ----------------------------------------------------------------------
@@ -89,7 +89,7 @@ def write_run_file(path, p, t, mu, ke, rs, radius=None, group=None):
             s.create_dataset("group", data=group.astype(np.int32))
 
 
-def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs=True, schema=2):
+def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs=True, schema=3):
     """A campaign folder with 2 pressures x 3 vibration times x 4 amplitudes + an A=0 control
     per vibration time (schema 2: + 2 twins of it). Measures follow
     E = c * dtau**exponent * 10**N(0, log_noise); schema 2 adds a persistent friction deficit
@@ -170,6 +170,14 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
                 if schema >= 2:
                     con.execute("UPDATE measures SET friction_deficit = ? WHERE run_id = ?",
                                 (deficit if twin or a > 0 else 0.0, rid))
+                if schema >= 3 and p == 40.0 and (twin or a >= 1e-5):
+                    # clock_advance at 40 MPa: the twins within 1e-3 t0, large A a slip earlier
+                    advance = 1e-3 * (-1) ** twin if twin else 0.05 * a / 1e-5
+                    con.execute("UPDATE runs SET params_json = ? WHERE id = ?",
+                                ('{"clock_advance": {"margin": 0.2, "horizon": 1.0}}', rid))
+                    con.execute("UPDATE measures SET next_slip = ?, ref_next_slip = ?, "
+                                "clock_advance = ? WHERE run_id = ?",
+                                (tp + 0.5 - advance, tp + 0.5, advance, rid))
                 if files:
                     t = np.arange(tp - 0.1, tp + 0.06 + 1e-9, 1e-4)
                     bump = window_shape(t, tp)
