@@ -49,18 +49,33 @@ CellGrid make_grid(const Particles& p, const Mat3X& x, const Box& box, double cu
     const Index n = p.size();
     Eigen::Vector3d lo = x.rowwise().minCoeff();
     Eigen::Vector3d hi = x.rowwise().maxCoeff();
+    // Cells at least one cutoff wide, as many as that allows, up to ~4 per particle in all (a
+    // cap per axis alone made a long periodic box of a million particles put ~6x too many
+    // particles in each cell: the build grew much faster than n).
     int dims[3];
+    double extent[3];
     for (int a = 0; a < 3; ++a) {
-        double extent = hi[a] - lo[a];
+        extent[a] = hi[a] - lo[a];
         if (a == 0 && box.periodic_x) {
             lo[0] = 0.0;
-            extent = box.lx;
+            extent[a] = box.lx;
         }
-        int cells = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
-        cells = std::min(cells, 1024);
-        dims[a] = cells;
+        const double fit = std::floor(extent[a] / cutoff);  // may be huge for a blown-up state
+        dims[a] = static_cast<int>(std::clamp(fit, 1.0, 65536.0));
+    }
+    const double max_cells = std::max(64.0, 4.0 * static_cast<double>(n));
+    while (static_cast<double>(dims[0]) * dims[1] * dims[2] > max_cells) {
+        int widest = -1;  // halve the widest axis that can be (periodic X keeps >= 3 cells)
+        for (int a = 0; a < 3; ++a) {
+            const int floor_cells = a == 0 && box.periodic_x ? 3 : 1;
+            if (dims[a] / 2 >= floor_cells && (widest < 0 || dims[a] > dims[widest])) widest = a;
+        }
+        if (widest < 0) break;
+        dims[widest] /= 2;
+    }
+    for (int a = 0; a < 3; ++a) {
         g.lo[a] = lo[a];
-        g.size[a] = cells > 1 ? extent / cells : std::max(extent, cutoff);
+        g.size[a] = dims[a] > 1 ? extent[a] / dims[a] : std::max(extent[a], cutoff);
     }
     if (box.periodic_x && dims[0] < 3)
         throw ConfigError("box: lx = " + std::to_string(box.lx) +

@@ -56,6 +56,31 @@ TEST(PairList, HoldsExactlyThePairsWithinReachIncludingPeriodicImages) {
     EXPECT_EQ(reverse, list.pair_count());
 }
 
+// A chain much longer than 1024 cutoffs (the million-particle tiles are): the grid keeps cells
+// one cutoff wide, within ~4 per particle in all, and still finds exactly each particle's two
+// neighbours, across the periodic seam too. (Built with at most 1024 cells per axis, such a box
+// put many cutoffs into each cell: the build grew far faster than n; bench_throughput --tile.)
+TEST(PairList, ALongPeriodicChainFindsExactlyItsNeighboursWithCellsOneCutoffWide) {
+    Particles p;
+    const Index n = 20000;
+    p.resize(n);
+    const double spacing = 1.0, lx = n * spacing;
+    for (Index i = 0; i < n; ++i) {
+        p.id[i] = i;
+        p.x.col(i) = Vec3((i + 0.5) * spacing, 0.5, 0.5);
+        p.radius[i] = 0.45;
+    }
+    PairList list;
+    build_pair_list(p, p.x, Box{true, lx}, 0.2, PairExclusions{}, PairList{}, list);
+    ASSERT_EQ(list.pair_count(), n);  // i with i + 1, and the seam pair (0, n - 1)
+    for (Index i = 0; i + 1 < n; ++i) {
+        ASSERT_EQ(list.owner_end(i) - list.owner_begin(i), i == 0 ? 2 : 1) << i;
+        EXPECT_EQ(list.partner[list.owner_begin(i)], i + 1) << i;
+    }
+    EXPECT_EQ(list.partner[list.owner_begin(0) + 1], n - 1);
+    EXPECT_EQ(list.shift_x[list.owner_begin(0) + 1], -lx);
+}
+
 TEST(PairList, RefusesABoxTooShortForThreeCells) {
     Particles p;
     p.resize(2);
