@@ -283,19 +283,27 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
 
 // SIGTERM (or SIGINT) to `campaign run`: the runs in flight stop between steps within seconds and
 // go back to pending, nothing half-written keeps a name, the exit says how to resume; the resume
-// gives the undisturbed table.
+// gives the undisturbed table. While it runs, `status` and `query` work beside it.
 TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
     const fs::path dir = *root / "stopped";
     fs::remove_all(dir);
     const auto t0 = std::chrono::steady_clock::now();
+    // While it runs, status and query read the database beside the writer (WAL): at 2.5 s.
+    const fs::path during = *root / "stopped_during.txt";
     const CommandResult r =
-        run_command("timeout --preserve-status -s TERM 4 " + bin + " run " + smoke + " --workdir " +
-                    dir.string() + " --threads-per-run 1");
+        run_command("(sleep 2.5; " + bin + " status " + dir.string() + " && " + bin + " query " +
+                    dir.string() + " runs) > " + during.string() + " 2>&1 & " +
+                    "timeout --preserve-status -s TERM 4 " + bin + " run " + smoke + " --workdir " +
+                    dir.string() + " --threads-per-run 1 2>&1; rc=$?; wait; exit $rc");
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.out.find("runs done, 0 failed, 0 not run") != std::string::npos)
         GTEST_SKIP() << "the study finished before the signal";
     EXPECT_EQ(r.exit_code, 143) << r.out;
+    std::stringstream seen;
+    seen << std::ifstream(during).rdbuf();
+    EXPECT_NE(seen.str().find("running "), std::string::npos) << seen.str();   // status, live
+    EXPECT_NE(seen.str().find("(10 rows)"), std::string::npos) << seen.str();  // query, live
     EXPECT_NE(r.out.find("stopped by SIGTERM"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("`campaign resume " + dir.string() + "` continues"), std::string::npos)
         << r.out;
