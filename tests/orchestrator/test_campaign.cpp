@@ -32,6 +32,13 @@ json drops(const fs::path& dir) {
     return json::parse(r.out);
 }
 
+// The drop table without what names a run (a campaign file of another text has other run ids).
+json measures_only(json table) {
+    for (json& row : table)
+        for (const char* key : {"run_id", "id", "run", "seconds"}) row.erase(key);
+    return table;
+}
+
 // The smoke campaign with `patch` merged in, written to DIR/NAME (the scene by absolute path).
 fs::path smoke_variant(const fs::path& dir, const std::string& name, const json& patch) {
     fs::create_directories(dir);
@@ -67,6 +74,13 @@ protected:
     static void TearDownTestSuite() {
         delete root;
         delete baseline;
+    }
+    // `campaign resume DIR` finishes the study with the table of the undisturbed run.
+    static void resume_gives_the_baseline(const fs::path& dir) {
+        const CommandResult r =
+            run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
+        ASSERT_EQ(r.exit_code, 0) << r.out;
+        EXPECT_EQ(drops(dir), *baseline);
     }
     static fs::path* root;
     static json* baseline;
@@ -192,9 +206,7 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
                   std::string::npos)
             << st.out;
     }
-    const CommandResult r = run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
-    ASSERT_EQ(r.exit_code, 0) << r.out;
-    EXPECT_EQ(drops(dir), *baseline);
+    resume_gives_the_baseline(dir);
 }
 
 TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
@@ -221,12 +233,7 @@ TEST_F(Campaign, ForkCheckpointsGiveTheSameMeasuresAndOnlyTheNeededOnesStay) {
                                         (dir / "study").string() + " --threads-per-run 1");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("fork checkpoints no fork starts from"), std::string::npos) << r.out;
-    auto measures_of = [](json rows) {
-        for (json& row : rows)
-            for (const char* key : {"run_id", "id", "run", "seconds"}) row.erase(key);
-        return rows;
-    };
-    EXPECT_EQ(measures_of(drops(dir / "study")), measures_of(*baseline));
+    EXPECT_EQ(measures_only(drops(dir / "study")), measures_only(*baseline));
     // Kept: 0.2 and 0.4 and 0.6 (regular), the latest, one per vibration time: at most 6 of 13.
     int kept = 0;
     for (const auto& e : fs::recursive_directory_iterator(dir / "study" / "runs"))
@@ -312,10 +319,7 @@ TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
         EXPECT_NE(e.path().extension(), ".tmp") << e.path();
     const CommandResult st = run_command(bin + " status " + dir.string());
     EXPECT_EQ(st.out.find("running="), std::string::npos) << st.out;
-    const CommandResult again =
-        run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
-    EXPECT_EQ(again.exit_code, 0) << again.out;
-    EXPECT_EQ(drops(dir), *baseline);
+    resume_gives_the_baseline(dir);
 }
 
 // The same under mpirun: the signal reaches the scheduler (rank 0), which tells the busy worker
@@ -336,10 +340,7 @@ TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     EXPECT_EQ(st.find("running="), std::string::npos) << st;
-    const CommandResult again =
-        run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
-    EXPECT_EQ(again.exit_code, 0) << again.out;
-    EXPECT_EQ(drops(dir), *baseline);
+    resume_gives_the_baseline(dir);
 }
 
 // clock_advance on the smoke study, whose short reference does not slip again after the
@@ -363,12 +364,7 @@ TEST_F(Campaign, ClockAdvanceRunsAreListedAndWithoutANextSlipChangeNothing) {
         EXPECT_TRUE(row["amplitude"] == 1e-4 || row["twin"] == 1) << row.dump();
         EXPECT_TRUE(row["ref_next_slip"].is_null()) << row.dump();
     }
-    auto measures_of = [](json table) {
-        for (json& row : table)
-            for (const char* key : {"run_id", "id", "run", "seconds"}) row.erase(key);
-        return table;
-    };
-    EXPECT_EQ(measures_of(drops(dir / "study")), measures_of(*baseline));
+    EXPECT_EQ(measures_only(drops(dir / "study")), measures_only(*baseline));
 }
 
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
