@@ -133,7 +133,9 @@ TEST_F(DemCli, AStopSignalEndsTheRunCleanlyWithoutItsOutput) {
         const auto t0 = std::chrono::steady_clock::now();
         const CommandResult r =
             run_command("timeout --preserve-status -s " + std::string(sig) + " 1.5 " + dem +
-                        " run " + scene + " --out " + out.string() + " --checkpoint-every 0.5");
+                        " run " + scene + " --out " + out.string() +
+                        // one checkpoint early (even on a loaded machine), then every 0.5 t0
+                        " --checkpoint-at 0.002 --checkpoint-every 0.5");
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         EXPECT_EQ(r.exit_code, std::string(sig) == "INT" ? 130 : 143) << r.out;
