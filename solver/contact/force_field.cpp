@@ -68,11 +68,12 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
 // The distance test of pairs [k0, k0 + count): the touching ones go into the batch (their
 // separation and radii with them), the open ones are marked apart. A pair that was touching at
 // the previous evaluation (or may have been: `unknown`) and is open now has its history and
-// partner share zeroed; that is rare, so the branch predicts well.
+// partner share zeroed after the test loop (rare).
 [[gnu::noinline]] void select_touching(const Particles& p, PairList& pairs, Index k0, int count,
                                        PairBatch& b, ForceWorkspace& ws) {
     const double* x = p.x.data();
-    int n = 0;
+    Index opened[pair_batch_size];  // pairs that were (or may have been) touching and are open
+    int n = 0, m = 0;
     for (int q = 0; q < count; ++q) {
         const Index k = k0 + q;
         const Index i = pairs.owner[k], j = pairs.partner[k];
@@ -89,18 +90,19 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
         b.ri[n] = ri;
         b.rj[n] = rj;
         n += touching ? 1 : 0;
-        // One rare branch: whether a pair opened is a bitwise and, not a second jump on
-        // "touching" (which mispredicts on a real packing).
-        const bool opened =
-            static_cast<int>(!touching) & static_cast<int>(ws.pair_state[k] != PairState::apart);
-        if (opened) {
-            pairs.history[k] = ShearHistory{};
-            if (!ws.direct) {
-                ws.partner_force.col(k).setZero();
-                ws.partner_torque.col(k).setZero();
-            }
-        }
+        // Pairs that opened are listed the way touching ones are, by a count, not a jump: a
+        // branch on "touching" or on the last state mispredicts on a real packing.
+        opened[m] = k;
+        m += static_cast<int>(!touching) & static_cast<int>(ws.pair_state[k] != PairState::apart);
         ws.pair_state[k] = PairState::apart;  // a touching pair's state comes with the scatter
+    }
+    for (int r = 0; r < m; ++r) {  // rare
+        const Index k = opened[r];
+        pairs.history[k] = ShearHistory{};
+        if (!ws.direct) {
+            ws.partner_force.col(k).setZero();
+            ws.partner_torque.col(k).setZero();
+        }
     }
     b.count = n;
 }
