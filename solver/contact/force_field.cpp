@@ -1,6 +1,7 @@
 #include "contact/force_field.hpp"
 
 #include "contact/pair_batch.hpp"
+#include "core/thread_share.hpp"
 
 #include <omp.h>
 
@@ -227,43 +228,80 @@ void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds,
     pair_forces(p, ff.material, radius_scaling, pairs, dt, ws);
 }
 
-void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& bonds,
-                     const PairList& pairs, const ForceWorkspace& ws) {
-    // Partner shares (ascending pair order) + the owner's own sum from pair_and_bond_phase.
-    Vec3 f, t;
+void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, const Bonds& bonds,
+                      const PairList& pairs, const ForceWorkspace& ws) {
+    // Stage by stage over the range, each stage a loop the compiler can vectorise; every
+    // particle still sees the canonical order of additions: partner shares + own sum, bonds,
+    // the walls in their order, damping.
+    double* __restrict f = p.f.data();
+    double* __restrict t = p.torque.data();
     if (ws.direct) {
-        f = ws.partner_sum_force.col(i);
-        t = ws.partner_sum_torque.col(i);
+        const double* __restrict psf = ws.partner_sum_force.data();
+        const double* __restrict pst = ws.partner_sum_torque.data();
+#pragma omp simd
+        for (Index c = 3 * lo; c < 3 * hi; ++c) {
+            f[c] = psf[c] + f[c];
+            t[c] = pst[c] + t[c];
+        }
     } else {
-        f.setZero();
-        t.setZero();
-        for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
-            const Index k = pairs.reverse_pair[r];
-            f += ws.partner_force.col(k);
-            t += ws.partner_torque.col(k);
+        for (Index i = lo; i < hi; ++i) {
+            Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+            for (Index r = pairs.reverse_start[i]; r < pairs.reverse_start[i + 1]; ++r) {
+                const Index k = pairs.reverse_pair[r];
+                fi += ws.partner_force.col(k);
+                ti += ws.partner_torque.col(k);
+            }
+            p.f.col(i) = fi + p.f.col(i);
+            p.torque.col(i) = ti + p.torque.col(i);
         }
     }
-    f += p.f.col(i);
-    t += p.torque.col(i);
     if (!bonds.by_particle_start.empty()) {
-        for (Index r = bonds.by_particle_start[i]; r < bonds.by_particle_start[i + 1]; ++r) {
-            const Index b = bonds.by_particle[r];
-            if (bonds.i[b] == i)
-                f += ws.bond_force.col(b);
-            else
-                f -= ws.bond_force.col(b);
+        for (Index i = lo; i < hi; ++i) {
+            double fx = f[3 * i], fy = f[3 * i + 1], fz = f[3 * i + 2];
+            for (Index r = bonds.by_particle_start[i]; r < bonds.by_particle_start[i + 1]; ++r) {
+                // The force on end i, or minus it on end j (f + (-b) is exactly f - b): a
+                // select, not a branch that mispredicts.
+                const Index b = bonds.by_particle[r];
+                const double sign = bonds.i[b] == i ? 1.0 : -1.0;
+                const double* bf = ws.bond_force.col(b).data();
+                fx += sign * bf[0];
+                fy += sign * bf[1];
+                fz += sign * bf[2];
+            }
+            f[3 * i] = fx;
+            f[3 * i + 1] = fy;
+            f[3 * i + 2] = fz;
         }
     }
+    const double* __restrict x = p.x.data();
+    const double* __restrict radius = p.radius.data();
     const bool radius_scaling = ff.scaling == StiffnessScaling::radius;
-    const double wall_scale = radius_scaling ? std::numbers::pi * p.radius[i] : 1.0;
-    for (const ElasticWall& w : ff.walls)
-        f[w.axis] += evaluate(w, p.x(w.axis, i), p.radius[i], wall_scale);
-    if (ff.damping > 0.0 && p.inv_mass[i] > 0.0) {
-        f -= ff.damping * p.mass[i] * p.v.col(i);
-        if (p.inv_inertia[i] > 0.0) t -= ff.damping * p.inertia(i) * p.w.col(i);
+    for (const ElasticWall& w : ff.walls) {
+        const int a = w.axis;
+#pragma omp simd
+        for (Index i = lo; i < hi; ++i) {
+            const double wall_scale = radius_scaling ? std::numbers::pi * radius[i] : 1.0;
+            f[3 * i + a] += evaluate(w, x[3 * i + a], radius[i], wall_scale);
+        }
     }
-    p.f.col(i) = f;
-    p.torque.col(i) = t;
+    if (ff.damping > 0.0) {
+        const double* __restrict v = p.v.data();
+        const double* __restrict om = p.w.data();
+        const double* __restrict mass = p.mass.data();
+        const double* __restrict inv_mass = p.inv_mass.data();
+        const double* __restrict inv_inertia = p.inv_inertia.data();
+        const double nu = ff.damping;
+#pragma omp simd
+        for (Index i = lo; i < hi; ++i) {
+            const bool moves = inv_mass[i] > 0.0, spins = moves && inv_inertia[i] > 0.0;
+            const double drag = nu * mass[i];
+            const double spin_drag = nu * (0.4 * mass[i] * radius[i] * radius[i]);  // I
+            for (int c = 0; c < 3; ++c) {
+                f[3 * i + c] = moves ? f[3 * i + c] - drag * v[3 * i + c] : f[3 * i + c];
+                t[3 * i + c] = spins ? t[3 * i + c] - spin_drag * om[3 * i + c] : t[3 * i + c];
+            }
+        }
+    }
 }
 
 void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
@@ -274,8 +312,8 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
     {
         pair_and_bond_phase(p, ff, bonds, pairs, dt, ws);
 #pragma omp barrier
-#pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) gather_particle(i, p, ff, bonds, pairs, ws);
+        const auto [lo, hi] = static_share(n);
+        gather_particles(lo, hi, p, ff, bonds, pairs, ws);
     }
 }
 

@@ -67,13 +67,14 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
 // The phases of compute_forces, for a step loop that fuses them with other per-particle work in
 // one parallel region:
 //   size_workspace (outside the region, which then must run omp_get_max_threads() threads or
-//   one); then every thread calls pair_and_bond_phase; a barrier; then gather_particle(i) for
-//   every i, in any partition.
+//   one); then every thread calls pair_and_bond_phase; a barrier; then gather_particles over
+//   ranges that cover every particle once, in any partition (e.g. static_share).
 // pair_and_bond_phase leaves each owner's own sum in p.f / p.torque and ends without a barrier.
 void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWorkspace& ws);
 void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                          double dt, ForceWorkspace& ws);
-void gather_particle(Index i, Particles& p, const ForceField& ff, const Bonds& bonds,
-                     const PairList& pairs, const ForceWorkspace& ws);
+// Particles [lo, hi): partner shares + own sum, bonds, walls, damping, into p.f / p.torque.
+void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, const Bonds& bonds,
+                      const PairList& pairs, const ForceWorkspace& ws);
 
 }  // namespace gouge

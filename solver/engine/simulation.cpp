@@ -2,6 +2,7 @@
 
 #include "core/errors.hpp"
 #include "core/stop.hpp"
+#include "core/thread_share.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -89,6 +90,35 @@ struct StepCheck {
         if (!finite || v2 > speed_limit2 || w2 > speed_limit2) bad = std::max(bad, i);
         if (d2 > rebuild_d2) rebuild = true;
     }
+    // The same test for the moving particles (inv_mass > 0) of [lo, hi), in one vectorisable
+    // loop with the same arithmetic.
+    void moving(const Particles& p, const PairList& pairs, Index lo, Index hi, Index& bad,
+                bool& rebuild) const {
+        const double* __restrict x = p.x.data();
+        const double* __restrict xb = pairs.x_at_build.data();
+        const double* __restrict v = p.v.data();
+        const double* __restrict w = p.w.data();
+        const double* __restrict r = p.radius.data();
+        const double* __restrict inv_mass = p.inv_mass.data();
+        Index worst = bad;
+        int far = rebuild ? 1 : 0;
+#pragma omp simd reduction(max : worst) reduction(| : far)
+        for (Index i = lo; i < hi; ++i) {
+            const Index c = 3 * i;
+            const double v2 = (v[c] * v[c] + v[c + 1] * v[c + 1]) + v[c + 2] * v[c + 2];
+            const double w2 =
+                ((w[c] * w[c] + w[c + 1] * w[c + 1]) + w[c + 2] * w[c + 2]) * r[i] * r[i];
+            const double dx = x[c] - xb[c], dy = x[c + 1] - xb[c + 1], dz = x[c + 2] - xb[c + 2];
+            const double d2 = (dx * dx + dy * dy) + dz * dz;
+            const bool finite = std::isfinite(v2) & std::isfinite(w2) & std::isfinite(d2);
+            const bool moves = inv_mass[i] > 0.0;
+            const bool failed = moves & (!finite | (v2 > speed_limit2) | (w2 > speed_limit2));
+            worst = failed ? std::max(worst, i) : worst;
+            far |= static_cast<int>(moves & (d2 > rebuild_d2));
+        }
+        bad = worst;
+        rebuild = far != 0;
+    }
 };
 
 }  // namespace
@@ -116,16 +146,15 @@ void Simulation::fused_euler_step() {
     size_workspace(pairs, bonds, n, ws);
     Index bad = -1;
     bool rebuild = false;
-#pragma omp parallel
+#pragma omp parallel reduction(max : bad) reduction(|| : rebuild)
     {
         pair_and_bond_phase(p, ff, bonds, pairs, dt, ws);
 #pragma omp barrier
-#pragma omp for schedule(static) reduction(max : bad) reduction(|| : rebuild)
-        for (Index i = 0; i < n; ++i) {
-            gather_particle(i, p, ff, bonds, pairs, ws);
-            kick_drift_particle(p, i, dt, dt);
-            if (p.inv_mass[i] > 0.0) check(p, pairs, i, bad, rebuild);
-        }
+        // Stage by stage over this thread's particles (the same ones in every stage).
+        const auto [lo, hi] = static_share(n);
+        gather_particles(lo, hi, p, ff, bonds, pairs, ws);
+        kick_drift_range(p, lo, hi, dt, dt);
+        check.moving(p, pairs, lo, hi, bad, rebuild);
     }
     for (BoundarySet& b : sets) update_servos(b, p, dt);
     ++step;

@@ -1,5 +1,7 @@
 #include "integrate/integrator.hpp"
 
+#include "core/thread_share.hpp"
+
 namespace gouge {
 
 std::optional<Integrator> integrator_from_name(std::string_view name) {
@@ -26,8 +28,11 @@ void kick(Particles& p, double h) {
 // v += F/m h, w += M/I h, then x += v dt.
 void kick_drift(Particles& p, double h, double dt) {
     const Index n = p.size();
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) kick_drift_particle(p, i, h, dt);
+#pragma omp parallel
+    {
+        const auto [lo, hi] = static_share(n);
+        kick_drift_range(p, lo, hi, h, dt);
+    }
 }
 
 }  // namespace

@@ -26,12 +26,26 @@ std::string integrator_name(Integrator i);
 void integrate_before_force(Integrator kind, Particles& p, double dt);
 void integrate_after_force(Integrator kind, Particles& p, double dt);
 
-// One particle of a kick (v += F/m h, w += M/I h) followed by a drift (x += v dt): the whole of
-// symplectic Euler's after-force phase, for step loops that fuse it with the force gather.
-inline void kick_drift_particle(Particles& p, Index i, double h, double dt) {
-    p.v.col(i) += (p.inv_mass[i] * h) * p.f.col(i);
-    p.w.col(i) += (p.inv_inertia[i] * h) * p.torque.col(i);
-    p.x.col(i) += dt * p.v.col(i);
+// Particles [lo, hi) of a kick (v += F/m h, w += M/I h) followed by a drift (x += v dt): the
+// whole of symplectic Euler's after-force phase, for step loops that fuse it with the force
+// gather. One vectorisable loop; each component does exactly the scalar arithmetic.
+inline void kick_drift_range(Particles& p, Index lo, Index hi, double h, double dt) {
+    double* __restrict x = p.x.data();
+    double* __restrict v = p.v.data();
+    double* __restrict w = p.w.data();
+    const double* __restrict f = p.f.data();
+    const double* __restrict t = p.torque.data();
+    const double* __restrict inv_mass = p.inv_mass.data();
+    const double* __restrict inv_inertia = p.inv_inertia.data();
+#pragma omp simd
+    for (Index i = lo; i < hi; ++i) {
+        const double a = inv_mass[i] * h, b = inv_inertia[i] * h;
+        for (int c = 0; c < 3; ++c) {
+            v[3 * i + c] += a * f[3 * i + c];
+            w[3 * i + c] += b * t[3 * i + c];
+            x[3 * i + c] += dt * v[3 * i + c];
+        }
+    }
 }
 
 }  // namespace gouge
