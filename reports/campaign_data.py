@@ -45,7 +45,7 @@ class Campaign:
             # read-only, so a report never takes a write lock from the running orchestrator
             con = sqlite3.connect("file:%s?mode=ro" % self.db_path, uri=True, timeout=30)
             try:
-                self.campaigns = _rows(con, "SELECT id, name, spec_hash, created FROM campaigns")
+                self.campaigns = _rows(con, "SELECT id, name, spec_hash, spec_json, created FROM campaigns")
                 self.runs = _rows(con, "SELECT * FROM runs")
                 self.fork_points = _rows(con, "SELECT * FROM fork_points")
                 self.measures = _rows(con, "SELECT * FROM measures")

@@ -12,28 +12,11 @@ A figure whose data is missing is skipped with a note in index.html. Exit codes:
 import os
 import sys
 
-_DEBIAN_PYTHON = "/usr/bin/python3"
-
-
-def _ensure_interpreter():
-    """numpy, h5py and matplotlib come from Debian packages; a `python3` earlier on PATH (pyenv)
-    may not see them. Re-run under the system interpreter in that case."""
-    try:
-        import numpy  # noqa: F401
-        import h5py  # noqa: F401
-        import matplotlib  # noqa: F401
-    except ImportError as e:
-        if (os.path.exists(_DEBIAN_PYTHON) and not os.environ.get("GOUGE_REPORT_REEXEC")
-                and os.path.realpath(sys.executable) != os.path.realpath(_DEBIAN_PYTHON)):
-            os.environ["GOUGE_REPORT_REEXEC"] = "1"
-            os.execv(_DEBIAN_PYTHON, [_DEBIAN_PYTHON] + sys.argv)
-        sys.stderr.write("make_report.py: %s (needs python3-numpy, python3-h5py, "
-                         "python3-matplotlib)\n" % e)
-        sys.exit(1)
-
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from reports import interpreter  # noqa: E402
 
 if __name__ == "__main__":
-    _ensure_interpreter()
+    interpreter.ensure("make_report.py")
 
 import argparse  # noqa: E402
 import html  # noqa: E402
@@ -50,7 +33,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap, LogNorm, Normalize  # noqa: E402
 from matplotlib.cm import ScalarMappable  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from reports.campaign_data import Campaign, BadInput, MPA_TO_MODEL  # noqa: E402
 from reports.fit import power_law_fit  # noqa: E402
 from reports.regime import summary as regime_summary  # noqa: E402

@@ -10,17 +10,14 @@ its last line and exits non-zero on any failure.
 import os
 import sys
 
-_DEBIAN_PYTHON = "/usr/bin/python3"
-try:
-    import numpy as np
-    import h5py
-except ImportError:
-    if (os.path.exists(_DEBIAN_PYTHON) and not os.environ.get("GOUGE_REPORT_REEXEC")
-            and os.path.realpath(sys.executable) != os.path.realpath(_DEBIAN_PYTHON)):
-        os.environ["GOUGE_REPORT_REEXEC"] = "1"
-        os.execv(_DEBIAN_PYTHON, [_DEBIAN_PYTHON] + sys.argv)
-    raise
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, ROOT)
+from reports import interpreter  # noqa: E402
 
+interpreter.ensure("test_reports.py")
+
+import numpy as np  # noqa: E402
+import h5py  # noqa: E402
 import json  # noqa: E402
 import re  # noqa: E402
 import shutil  # noqa: E402
@@ -29,8 +26,6 @@ import subprocess  # noqa: E402
 import tempfile  # noqa: E402
 import unittest  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, ROOT)
 from reports.fit import power_law_fit  # noqa: E402
 
 MIGRATIONS = [os.path.join(ROOT, "db", "migrations", f)

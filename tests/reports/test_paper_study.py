@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""Tests of reports/paper_study.py on the synthetic campaign folders of test_reports.py.
+
+Run: python3 tests/reports/test_paper_study.py     (from anywhere; about 10 s)
+Prints "N passed, M failed" as its last line and exits non-zero on any failure.
+"""
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from reports import interpreter  # noqa: E402
+
+interpreter.ensure("test_paper_study.py")
+
+import csv  # noqa: E402
+import json  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+import tempfile  # noqa: E402
+import unittest  # noqa: E402
+
+from reports import paper_study  # noqa: E402
+from test_reports import make_campaign  # noqa: E402
+
+PAPER_STUDY = os.path.join(ROOT, "reports", "paper_study.py")
+
+
+def publish(folder, out):
+    return subprocess.run([sys.executable, PAPER_STUDY, folder, "--out", out],
+                          capture_output=True, text=True, timeout=120)
+
+
+class Published(unittest.TestCase):
+    """The synthetic full campaign (E = c dtau^2, drop ~ A^0.9 x the level, clock advance
+    0.05 t0 x A / 1e-5 at 40 MPa against twins of +-1e-3) published."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="gouge-paper-study-test-")
+        cls.dir = os.path.join(cls.tmp, "full")
+        cls.info = make_campaign(cls.dir, exponent=2.0)
+        cls.out = os.path.join(cls.tmp, "published")
+        cls.proc = publish(cls.dir, cls.out)
+        sj = os.path.join(cls.out, "summary.json")
+        cls.summary = json.load(open(sj)) if os.path.exists(sj) else {}
+        cls.items = {s["topic"]: s for s in cls.summary.get("study", {}).get("statements", [])}
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_exit_code_and_files(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        for name in ("README.md", "drops.csv", "summary.json", "index.html",
+                     "fig6_drop_vs_amplitude.png"):
+            self.assertTrue(os.path.isfile(os.path.join(self.out, name)), name)
+        self.assertEqual([f for f in os.listdir(self.out) if ".tmp" in f], [])
+
+    def test_drop_table_has_every_measured_run(self):
+        with open(os.path.join(self.out, "drops.csv")) as f:
+            rows = list(csv.DictReader(f))
+        n = len(self.info["events"]) + len(self.info["controls"])
+        self.assertEqual(len(rows), n)
+        self.assertEqual(list(rows[0]), paper_study.DROP_COLUMNS)
+        amps = {float(r["amplitude"]) for r in rows}
+        self.assertEqual(amps, {0.0, 1e-7, 1e-6, 1e-5, 4e-5})
+
+    def test_statements_judged_by_their_rules(self):
+        it = self.items
+        self.assertEqual(it["E ∝ Δτ² (all pressures)"]["verdict"], "agrees")
+        self.assertEqual(it["friction drop grows with A at 4 MPa"]["verdict"], "agrees")
+        self.assertEqual(it["friction drop grows with A at 40 MPa"]["verdict"], "agrees")
+        self.assertEqual(it["friction drop grows with the shear-stress level at 40 MPa"]
+                         ["verdict"], "agrees")
+        self.assertEqual(it["μ level at 4 MPa"]["verdict"], "agrees")  # 0.25 +- 0.04
+        self.assertEqual(it["clock advance at 40 MPa"]["verdict"], "agrees")
+        for s in it.values():
+            self.assertIn(s["verdict"], ("agrees", "differs", "—"))
+            self.assertTrue(s["rule"] and s["ours"] and s["paper"], s)
+
+    def test_page_lists_every_statement_and_the_cost(self):
+        page = open(os.path.join(self.out, "README.md"), encoding="utf-8").read()
+        for topic in self.items:
+            self.assertIn("| %s |" % topic, page)
+        self.assertIn("wall time with a run in progress", page)
+        self.assertIn("![Fig. 6](fig6_drop_vs_amplitude.png)", page)
+
+    def test_missing_folder_exit_2(self):
+        p = publish(os.path.join(self.tmp, "nope"), os.path.join(self.tmp, "o"))
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("nope", p.stderr)
+
+
+class Pieces(unittest.TestCase):
+    def test_busy_seconds_is_the_union_of_run_intervals(self):
+        runs = [{"started": 0.0, "finished": 10.0}, {"started": 5.0, "finished": 20.0},
+                {"started": 6.0, "finished": 8.0}, {"started": 30.0, "finished": 40.0},
+                {"started": 50.0, "finished": None}]
+        self.assertEqual(paper_study.busy_seconds(runs), 30.0)
+
+    def test_rank_correlation(self):
+        self.assertAlmostEqual(paper_study.rank_correlation([1, 2, 3, 4], [1, 5, 7, 9]), 1.0)
+        self.assertAlmostEqual(paper_study.rank_correlation([1, 2, 3, 4], [9, 7, 5, 1]), -1.0)
+        self.assertNotEqual(paper_study.rank_correlation([1, 2], [1, 2]),
+                            paper_study.rank_correlation([1, 2], [1, 2]))  # NaN
+
+    def test_twin_floor_and_medians_leave_twins_out(self):
+        ev = [{"pressure_mpa": 4.0, "twin": 1, "amplitude": 0.0, "x": 1.0},
+              {"pressure_mpa": 4.0, "twin": 2, "amplitude": 0.0, "x": -1.0},
+              {"pressure_mpa": 4.0, "twin": None, "amplitude": 1e-6, "x": 5.0},
+              {"pressure_mpa": 4.0, "twin": None, "amplitude": 1e-6, "x": 7.0}]
+        self.assertEqual(paper_study.twin_floor(ev, 4.0, "x"), 3.0)
+        self.assertEqual(paper_study.by_amplitude(ev, 4.0, "x"), {1e-6: 6.0})
+
+
+def main():
+    suite = unittest.defaultTestLoader.loadTestsFromTestCase(Published)
+    suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Pieces))
+    result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
+    failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
+    print("%d passed, %d failed" % (result.testsRun - failed - len(result.skipped), failed))
+    return 0 if failed == 0 and result.testsRun > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
