@@ -228,6 +228,12 @@ int Store::retry_failed() {
     return n;
 }
 
+void Store::set_checkpoint(const std::string& id, const std::string& checkpoint) {
+    Statement s(c_, "UPDATE runs SET checkpoint = ? WHERE id = ?");
+    if (!checkpoint.empty()) s.bind(1, checkpoint);
+    s.bind(2, id).run();
+}
+
 void Store::set_fork_point(const ForkPoint& f) {
     Statement s(c_, "INSERT OR REPLACE INTO fork_points (reference_id, vibration_index, t_prime, "
                     "fork_time, checkpoint, mu, shear_stress) VALUES (?, ?, ?, ?, ?, ?, ?)");
@@ -242,6 +248,21 @@ std::optional<ForkPoint> Store::fork_point(const std::string& reference_id, int 
     s.bind_all({reference_id, static_cast<std::int64_t>(index)});
     if (!s.step()) return std::nullopt;
     return ForkPoint{reference_id, index, s.real(0), s.real(1), s.real(3), s.real(4), s.text(2)};
+}
+
+std::vector<ForkPoint> Store::fork_points() {
+    Statement s(c_, "SELECT reference_id, vibration_index, t_prime, fork_time, checkpoint, mu, "
+                    "shear_stress FROM fork_points ORDER BY reference_id, vibration_index");
+    std::vector<ForkPoint> out;
+    while (s.step())
+        out.push_back(ForkPoint{s.text(0), static_cast<int>(s.integer(1)), s.real(2), s.real(3),
+                                s.real(5), s.real(6), s.text(4)});
+    return out;
+}
+
+void Store::drop_fork_point(const std::string& reference_id, int index) {
+    Statement s(c_, "DELETE FROM fork_points WHERE reference_id = ? AND vibration_index = ?");
+    s.bind_all({reference_id, static_cast<std::int64_t>(index)}).run();
 }
 
 namespace {

@@ -83,8 +83,13 @@ public:
     // retries them: the disk may have been freed); returns how many.
     int retry_failed();
 
+    // The checkpoint a pending run resumes from; empty: none (it starts from its input).
+    void set_checkpoint(const std::string& id, const std::string& checkpoint);
+
     void set_fork_point(const ForkPoint& f);
     std::optional<ForkPoint> fork_point(const std::string& reference_id, int index);
+    std::vector<ForkPoint> fork_points();
+    void drop_fork_point(const std::string& reference_id, int index);  // made again when needed
 
 private:
     void migrate();

@@ -13,6 +13,7 @@ add_library(gouge_orchestrator STATIC
     farm/local_farm.cpp
     farm/mpi_farm.cpp
     farm/scheduler.cpp
+    farm/verify.cpp
 )
 target_include_directories(gouge_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
 target_link_libraries(gouge_orchestrator PUBLIC gouge_solver gouge_db MPI::MPI_CXX

@@ -9,6 +9,7 @@
 #include "farm/farm.hpp"
 #include "farm/mpi_farm.hpp"
 #include "farm/scheduler.hpp"
+#include "farm/verify.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
 #include "measure/compare.hpp"
@@ -100,6 +101,7 @@ int do_run(const std::string& file, std::string workdir, int jobs, int threads, 
     if (const int failed = store.retry_failed(); failed > 0)
         std::cerr << "[info] retrying " << failed << " run(s) that failed before\n";
     for (const auto& row : plan::plan_runs(spec)) store.add_run(id, row);
+    farm::verify_finished_stages(spec, layout, store, std::cerr);
 
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::unique_ptr<farm::Farm> f;

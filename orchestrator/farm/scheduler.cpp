@@ -42,21 +42,6 @@ bool is_control(const db::RunRow& r) {
     return r.amplitude && *r.amplitude == 0.0 && !r.twin;
 }
 
-// The reference's checkpoints on disk, by time (from the step in their name).
-std::map<double, fs::path> reference_checkpoints(const campaign::Spec& spec,
-                                                 const plan::Layout& layout,
-                                                 const std::string& reference) {
-    std::map<double, fs::path> out;
-    const double dt = spec.scene.value("run", json::object()).value("dt", 1.5e-5);
-    if (!fs::exists(layout.run_dir(reference))) return out;
-    for (const auto& e : fs::directory_iterator(layout.run_dir(reference))) {
-        const std::string name = e.path().filename().string();
-        if (name.rfind("cp_", 0) != 0 || e.path().extension() != ".h5") continue;
-        out[std::stod(name.substr(3, 12)) * dt] = e.path();
-    }
-    return out;
-}
-
 // Once the vibration times are known, the extra fork checkpoints (shear.fork_checkpoint_every)
 // that no fork starts from are deleted; the regular ones (checkpoint_every) and the latest stay.
 void prune_fork_checkpoints(const campaign::Spec& spec, const plan::Layout& layout,
@@ -65,7 +50,7 @@ void prune_fork_checkpoints(const campaign::Spec& spec, const plan::Layout& layo
     if (spec.shear.fork_checkpoint_every <= 0) return;
     const double dt = spec.scene.value("run", json::object()).value("dt", 1.5e-5);
     const auto regular = std::max<std::int64_t>(1, std::llround(spec.shear.checkpoint_every / dt));
-    const std::map<double, fs::path> cps = reference_checkpoints(spec, layout, reference.id);
+    const std::map<double, fs::path> cps = plan::reference_checkpoints(spec, layout, reference.id);
     std::set<fs::path> keep;
     for (double t : t_prime) {  // the latest checkpoint at or before each fork time
         auto it = cps.upper_bound(t - spec.vibration.fork_lead + 1e-12);
@@ -218,7 +203,8 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
                 if (!fork_ready(ps, i)) {
                     if (in_flight.count(fkey) || fork_failed.count(fkey)) continue;
                     json cps = json::array();
-                    for (const auto& [t, path] : reference_checkpoints(spec, layout, ps.reference))
+                    for (const auto& [t, path] :
+                         plan::reference_checkpoints(spec, layout, ps.reference))
                         cps.push_back({{"path", path.string()}, {"time", t}});
                     submit({{"kind", "fork"},
                             {"reference", ps.reference},

@@ -175,4 +175,19 @@ json vibration_patch(const campaign::Spec& spec, double amplitude, double t_prim
     return patch;
 }
 
+std::map<double, std::filesystem::path> reference_checkpoints(const campaign::Spec& spec,
+                                                              const Layout& layout,
+                                                              const std::string& reference) {
+    namespace fs = std::filesystem;
+    std::map<double, fs::path> out;
+    const double dt = spec.scene.value("run", nlohmann::json::object()).value("dt", 1.5e-5);
+    if (!fs::exists(layout.run_dir(reference))) return out;
+    for (const auto& e : fs::directory_iterator(layout.run_dir(reference))) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("cp_", 0) != 0 || e.path().extension() != ".h5") continue;
+        out[std::stod(name.substr(3, 12)) * dt] = e.path();
+    }
+    return out;
+}
+
 }  // namespace gouge::plan

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,11 @@ struct Layout {
     std::string relative(const std::string& path) const;
     std::string absolute(const std::string& rel) const;
 };
+
+// A reference's checkpoints on disk (cp_<step>.h5 in its run folder), by time.
+std::map<double, std::filesystem::path> reference_checkpoints(const campaign::Spec& spec,
+                                                              const Layout& layout,
+                                                              const std::string& reference);
 
 // The scene of a consolidation run at pressure p (servos on both outer sheets, settle rule).
 nlohmann::json consolidation_scene(const campaign::Spec& spec, double pressure_mpa);

@@ -104,10 +104,12 @@ std::vector<std::string> children(const File& f, const std::string& group) {
     Handle g(H5Gopen2(f.id(), group.c_str(), H5P_DEFAULT), H5Gclose);
     if (!g.valid()) throw CorruptFileError(f.path() + ": missing group " + group);
     H5G_info_t info;
-    H5Gget_info(g.id(), &info);
+    if (H5Gget_info(g.id(), &info) < 0)
+        throw CorruptFileError(f.path() + ": cannot list group " + group);
     for (hsize_t k = 0; k < info.nlinks; ++k) {
         const ssize_t len =
             H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+        if (len < 0) throw CorruptFileError(f.path() + ": cannot list group " + group);
         std::string name(static_cast<size_t>(len), '\0');
         H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(),
                            static_cast<size_t>(len) + 1, H5P_DEFAULT);
@@ -177,6 +179,19 @@ std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shap
     return out;
 }
 
+void collect_datasets(const File& f, const std::string& group, std::vector<std::string>& out) {
+    for (const std::string& name : children(f, group)) {
+        const std::string path = (group == "/" ? "/" : group + "/") + name;
+        Handle o(H5Oopen(f.id(), path.c_str(), H5P_DEFAULT), H5Oclose);
+        if (!o.valid()) throw CorruptFileError(f.path() + ": cannot open object " + path);
+        const H5I_type_t type = H5Iget_type(o.id());
+        if (type == H5I_GROUP)
+            collect_datasets(f, path, out);
+        else if (type == H5I_DATASET)
+            out.push_back(path);
+    }
+}
+
 Handle open_object(const File& f, const std::string& path) {
     Handle o(H5Oopen(f.id(), path.c_str(), H5P_DEFAULT), H5Oclose);
     if (!o.valid()) throw CorruptFileError(f.path() + ": missing object " + path);
@@ -203,6 +218,38 @@ void write_attr(const File& f, const std::string& path, const std::string& name,
 }
 
 }  // namespace
+
+std::uint64_t verify_checksums(const File& f) {
+    std::vector<std::string> datasets;
+    collect_datasets(f, "/", datasets);
+    std::uint64_t bytes = 0;
+    std::vector<unsigned char> buffer;
+    for (const std::string& path : datasets) {
+        Handle ds = open_dataset(f, path);
+        Handle file_type(H5Dget_type(ds.id()), H5Tclose);
+        Handle type(H5Tget_native_type(file_type.id(), H5T_DIR_ASCEND), H5Tclose);
+        Handle space(H5Dget_space(ds.id()), H5Sclose);
+        const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+        if (!type.valid() || !space.valid() || n < 0)
+            throw CorruptFileError(f.path() + ": cannot read the layout of dataset " + path);
+        buffer.resize(static_cast<size_t>(n) * H5Tget_size(type.id()));
+        if (!buffer.empty() &&
+            H5Dread(ds.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+            throw CorruptFileError(f.path() + ": cannot read dataset " + path +
+                                   " (truncated or corrupt)");
+        std::int64_t stored = 0;
+        if (H5Aexists(ds.id(), "fnv1a64") <= 0)
+            throw CorruptFileError(f.path() + ": dataset " + path + " has no checksum");
+        Handle a(H5Aopen(ds.id(), "fnv1a64", H5P_DEFAULT), H5Aclose);
+        if (!a.valid() || H5Aread(a.id(), H5T_NATIVE_INT64, &stored) < 0)
+            throw CorruptFileError(f.path() + ": cannot read the checksum of " + path);
+        if (stored != fnv1a64(buffer.data(), buffer.size()))
+            throw CorruptFileError(f.path() + ": checksum mismatch in dataset " + path +
+                                   " (the file is corrupt)");
+        bytes += buffer.size();
+    }
+    return bytes;
+}
 
 void write(const File& f, const std::string& path, const double* d, size_t r, size_t c) {
     write_raw(f, path, H5T_NATIVE_DOUBLE, d, r, c);

@@ -55,6 +55,10 @@ void make_group(const File& f, const std::string& path);
 bool exists(const File& f, const std::string& path);
 std::vector<std::string> children(const File& f, const std::string& group);
 
+// Reads every dataset of the file and checks it against its checksum (CorruptFileError naming
+// the first dataset that fails, or has none); returns the bytes read.
+std::uint64_t verify_checksums(const File& f);
+
 // Datasets: `cols` = 1 writes a 1-D dataset of `rows` values; otherwise rows x cols, row major.
 void write(const File& f, const std::string& path, const double* data, size_t rows,
            size_t cols = 1);

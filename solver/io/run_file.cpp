@@ -246,6 +246,13 @@ void check_header(const h5::File& f, const std::string& path) {
 }
 }  // namespace
 
+std::uint64_t verify_run_file(const std::string& path) {
+    const std::lock_guard<std::mutex> lock(hdf5_mutex());
+    h5::File f = h5::File::open_read(path);
+    check_header(f, path);
+    return h5::verify_checksums(f);
+}
+
 Series read_series(const std::string& path, double* time) {
     const std::lock_guard<std::mutex> lock(hdf5_mutex());
     h5::File f = h5::File::open_read(path);

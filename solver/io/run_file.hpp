@@ -42,6 +42,11 @@ struct RestoredRun {
 // Throws CorruptFileError (a missing/truncated/corrupt file, an unknown version) naming the file.
 RestoredRun read_run_file(const std::string& path);
 
+// Checks a run file or checkpoint whole without restoring it: its header, and every dataset
+// against its checksum. Throws CorruptFileError naming the file and what failed; returns the
+// bytes read.
+std::uint64_t verify_run_file(const std::string& path);
+
 // Only the time series of a run file (checked like read_run_file), and its time.
 Series read_series(const std::string& path, double* time = nullptr);
 

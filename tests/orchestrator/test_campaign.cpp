@@ -1,6 +1,7 @@
 // `campaign` end to end on the smoke study: the table of friction drops, resume after kill -9,
 // the MPI farm, bad campaign files, the folder lock. One uninterrupted run is shared by the tests.
 
+#include "db/store.hpp"
 #include "support/command.hpp"
 
 #include <gtest/gtest.h>
@@ -65,9 +66,16 @@ protected:
         root = new fs::path(fs::path(GOUGE_BINARY_DIR) / "test-campaigns" /
                             std::to_string(std::hash<std::string>{}(text.str())));
         fs::create_directories(*root);
+        // Under `ctest -j` several test processes start here at once: one makes the baseline,
+        // the others wait for it (and then resume a finished study) instead of finding the
+        // folder busy.
+        const int lock = ::open((*root / "baseline.lock").c_str(), O_CREAT | O_RDWR, 0644);
+        ASSERT_GE(lock, 0);
+        ASSERT_EQ(::flock(lock, LOCK_EX), 0);
         const CommandResult r =
             run_command(bin + " run " + smoke + " --workdir " + (*root / "reference").string() +
                         " --threads-per-run 1");
+        ::close(lock);
         ASSERT_EQ(r.exit_code, 0) << r.out;
         baseline = new json(drops(*root / "reference"));
     }
@@ -286,6 +294,55 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
     EXPECT_NE(again.out.find("retrying 1 run(s)"), std::string::npos) << again.out;
     EXPECT_EQ(drops(dir), *baseline);
     run_command("umount " + mnt.string());
+}
+
+// Files of finished stages deleted or corrupted between two `campaign run`s: the resume reads
+// every one whole against its checksums, says which are broken, runs again only those runs (the
+// reference from its latest checkpoint) and ends with the undisturbed table.
+TEST_F(Campaign, FilesBrokenBeforeAResumeAreFoundAndOnlyTheirRunsRunAgain) {
+    const fs::path dir = *root / "broken_files";
+    fs::remove_all(dir);
+    fs::copy(*root / "reference", dir, fs::copy_options::recursive);
+    fs::remove(dir / ".lock");
+    std::string reference, control, perturbed;  // their ids
+    {
+        gouge::db::Store store((dir / "campaign.db").string());
+        for (const auto& r : store.runs()) {
+            if (r.kind == "reference" && reference.empty()) reference = r.id;
+            if (r.kind == "perturbed" && r.amplitude == 0.0 && !r.twin && control.empty())
+                control = r.id;
+            if (r.kind == "perturbed" && r.amplitude > 0.0 && r.vibration_index == 1 &&
+                perturbed.empty())
+                perturbed = r.id;
+        }
+        ASSERT_FALSE(reference.empty() || control.empty() || perturbed.empty());
+        auto output = [&](const std::string& id) { return dir / store.run(id)->output; };
+        fs::remove(output(control));
+        for (const std::string& id : {reference, perturbed}) {  // 64 bytes in the middle
+            const fs::path f = output(id);
+            std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+            io.seekp(static_cast<std::streamoff>(fs::file_size(f) / 2));
+            io.write(std::string(64, '\xA5').data(), 64);
+        }
+    }
+    const CommandResult r = run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    for (const std::string& id : {reference, control, perturbed})
+        EXPECT_NE(r.out.find(" run " + id.substr(0, 12)), std::string::npos) << id << r.out;
+    EXPECT_NE(
+        r.out.find("missing; the perturbed run " + control.substr(0, 12) + " at 40 MPa runs again"),
+        std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("3 missing or corrupt"), std::string::npos) << r.out;
+    EXPECT_EQ(drops(dir), *baseline);
+    gouge::db::Store store((dir / "campaign.db").string(), true);
+    for (const auto& row : store.runs()) {
+        const bool broken = row.id == reference || row.id == control || row.id == perturbed;
+        EXPECT_EQ(row.attempts, broken ? 2 : 1) << row.id << " " << row.kind;
+    }
+    // Nothing broken now: the next resume only checks.
+    const CommandResult again = run_command(bin + " resume " + dir.string());
+    EXPECT_NE(again.out.find("all intact"), std::string::npos) << again.out;
 }
 
 // SIGTERM (or SIGINT) to `campaign run`: the runs in flight stop between steps within seconds and
