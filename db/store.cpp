@@ -43,17 +43,32 @@ Table collect(Statement& s) {
 }  // namespace
 
 Store::Store(const std::string& path, bool read_only) : c_(path, read_only) {
-    if (!read_only) migrate();
+    if (!read_only) {
+        migrate();
+        return;
+    }
+    // A reader cannot migrate: an older or half-made database is named as such, not met with
+    // the SQL error of its first query.
+    const int have = schema_version(), latest = static_cast<int>(migrations().size());
+    if (have == 0)
+        throw ConfigError(path + ": holds no campaign tables (its creation did not finish): " +
+                          "`campaign run FILE --workdir DIR` sets the folder up again");
+    if (have < latest)
+        throw ConfigError(path + ": database schema version " + std::to_string(have) + ", this " +
+                          "gouge reads " + std::to_string(latest) + ": `campaign resume DIR` " +
+                          "(or run) migrates it");
 }
 
-int Store::schema_version() {
-    Statement has(c_, "SELECT count(*) FROM sqlite_master WHERE name = 'schema_version'");
+int schema_version(Connection& c) {
+    Statement has(c, "SELECT count(*) FROM sqlite_master WHERE name = 'schema_version'");
     has.step();
     if (has.integer(0) == 0) return 0;
-    Statement v(c_, "SELECT max(version) FROM schema_version");
+    Statement v(c, "SELECT max(version) FROM schema_version");
     v.step();
     return static_cast<int>(v.integer(0));
 }
+
+int Store::schema_version() { return db::schema_version(c_); }
 
 void Store::migrate() {
     const int have = schema_version();

@@ -53,6 +53,9 @@ struct ForkPoint {
     std::string checkpoint;
 };
 
+// The schema version of an open database (0: no campaign tables).
+int schema_version(Connection& c);
+
 class Store {
 public:
     // Opens (creating and migrating if needed) DIR/campaign.db.

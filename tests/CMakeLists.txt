@@ -1,6 +1,12 @@
 include(GoogleTest)
 
 # One executable per tier; ctest labels by tier (unit, physics, restart, orchestrator, cli).
+# I/O fault injection (LD_PRELOAD), for the tests of a failing disk without root. Built without
+# the sanitizers: it is preloaded into processes that may or may not carry them.
+add_library(gouge_fault_inject SHARED support/fault_inject.c)
+target_link_libraries(gouge_fault_inject PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(gouge_fault_inject PROPERTIES COMPILE_OPTIONS "-O2" LINK_OPTIONS "")
+
 function(gouge_test_tier tier)
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
     if(NOT sources)
@@ -10,7 +16,9 @@ function(gouge_test_tier tier)
     target_include_directories(test_${tier} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${tier} PRIVATE gouge_solver GTest::gtest_main gouge_warnings ${ARGN})
     target_compile_definitions(test_${tier} PRIVATE
-        GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+        GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+        GOUGE_FAULT_LIB="$<TARGET_FILE:gouge_fault_inject>")
+    add_dependencies(test_${tier} gouge_fault_inject)
     gtest_discover_tests(test_${tier} PROPERTIES LABELS ${tier} DISCOVERY_TIMEOUT 60)
 endfunction()
 

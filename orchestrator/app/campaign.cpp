@@ -228,8 +228,8 @@ int do_query(const std::string& dir, const std::string& what, std::optional<doub
     {
         // A folder written by an older gouge gets the new (empty) columns first: a few ALTER
         // TABLEs, the one write a query makes.
-        db::Store probe(db_of(dir), true);
-        if (probe.schema_version() < static_cast<int>(db::migrations().size())) {
+        db::Connection probe(db_of(dir), true);
+        if (db::schema_version(probe) < static_cast<int>(db::migrations().size())) {
             db::Store migrated(db_of(dir));
             std::cerr << "[info] " << db_of(dir) << ": migrated to schema version "
                       << migrated.schema_version() << "\n";
@@ -344,8 +344,14 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
         if (*run)
             code = do_run(file, dir, jobs, threads, rank, ranks);
-        else if (*resume)
+        else if (*resume) {
+            if (!fs::is_directory(dir)) throw ConfigError(dir + ": no such campaign folder");
+            if (!fs::exists(dir + "/campaign.json"))
+                throw ConfigError(dir + ": no campaign.json, so nothing to resume (a folder " +
+                                  "whose setup failed: `campaign run FILE --workdir " + dir +
+                                  "` sets it up again)");
             code = do_run(dir + "/campaign.json", dir, jobs, threads, rank, ranks);
+        }
         else if (rank > 0)
             code = 0;
         else if (*status)

@@ -39,8 +39,9 @@ File File::create(const std::string& path) {
     silence_errors();
     File f;
     f.path_ = path;
+    errno = 0;
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (id < 0) throw IoError(path + ": cannot create the HDF5 file");
+    if (id < 0) throw IoError(path + ": cannot create the HDF5 file" + os_cause());
     f.h_ = Handle(id, H5Fclose);
     return f;
 }
@@ -63,13 +64,6 @@ File File::open_read(const std::string& path) {
     return f;
 }
 
-namespace {
-// The system's reason for a failed write, as HDF5 left it in errno ("" if none).
-std::string os_cause() {
-    return errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : std::string();
-}
-}  // namespace
-
 void File::close() {
     if (!h_.valid()) return;
     errno = 0;
@@ -83,8 +77,9 @@ void File::flush() {
 }
 
 void make_group(const File& f, const std::string& path) {
+    errno = 0;
     Handle g(H5Gcreate2(f.id(), path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    if (!g.valid()) throw IoError(f.path() + ": cannot create group " + path);
+    if (!g.valid()) throw IoError(f.path() + ": cannot create group " + path + os_cause());
 }
 
 bool exists(const File& f, const std::string& path) {
@@ -135,20 +130,21 @@ std::int64_t fnv1a64(const void* data, size_t bytes) {
 void write_raw(const File& f, const std::string& path, hid_t type, const void* data, size_t rows,
                size_t cols) {
     hsize_t dims[2] = {rows, cols};
+    errno = 0;
     Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
     Handle ds(
         H5Dcreate2(f.id(), path.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
         H5Dclose);
-    if (!ds.valid()) throw IoError(f.path() + ": cannot create dataset " + path);
+    if (!ds.valid()) throw IoError(f.path() + ": cannot create dataset " + path + os_cause());
     if (rows * cols > 0 && H5Dwrite(ds.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        throw IoError(f.path() + ": cannot write dataset " + path);
+        throw IoError(f.path() + ": cannot write dataset " + path + os_cause());
     const std::int64_t sum = fnv1a64(data, rows * cols * H5Tget_size(type));
     Handle aspace(H5Screate(H5S_SCALAR), H5Sclose);
     Handle a(
         H5Acreate2(ds.id(), "fnv1a64", H5T_NATIVE_INT64, aspace.id(), H5P_DEFAULT, H5P_DEFAULT),
         H5Aclose);
     if (!a.valid() || H5Awrite(a.id(), H5T_NATIVE_INT64, &sum) < 0)
-        throw IoError(f.path() + ": cannot write the checksum of " + path);
+        throw IoError(f.path() + ": cannot write the checksum of " + path + os_cause());
 }
 
 Handle open_dataset(const File& f, const std::string& path) {
@@ -214,7 +210,7 @@ void write_attr(const File& f, const std::string& path, const std::string& name,
     Handle a(H5Acreate2(o.id(), name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
              H5Aclose);
     if (!a.valid() || H5Awrite(a.id(), type, v) < 0)
-        throw IoError(f.path() + ": cannot write attribute " + name + " on " + path);
+        throw IoError(f.path() + ": cannot write attribute " + name + " on " + path + os_cause());
 }
 
 }  // namespace

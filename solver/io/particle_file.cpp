@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -96,8 +97,9 @@ void read_particle_file(const std::string& path, Particles& p) {
 void write_particle_file(const std::string& path, const Particles& p) {
     const std::string tmp = path + ".tmp";
     {
+        errno = 0;
         std::ofstream out(tmp);
-        if (!out) throw IoError(path + ": cannot write the particle file");
+        if (!out) throw IoError(path + ": cannot write the particle file" + os_cause());
         out << "# id x y z radius group vx vy vz wx wy wz\n";
         out << std::setprecision(17);
         for (Index i = 0; i < p.size(); ++i) {
@@ -107,10 +109,14 @@ void write_particle_file(const std::string& path, const Particles& p) {
             for (int a = 0; a < 3; ++a) out << ' ' << p.w(a, i);
             out << '\n';
         }
-        if (!out) throw IoError(path + ": write failed");
+        out.close();  // the last buffered bytes are written here, and may fail here
+        if (!out) {
+            std::remove(tmp.c_str());
+            throw IoError(path + ": write failed" + os_cause());
+        }
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw IoError(path + ": cannot rename the temporary file into place");
+        throw IoError(path + ": cannot rename the temporary file into place" + os_cause());
 }
 
 }  // namespace gouge

@@ -78,11 +78,13 @@ double scalar(const h5::File& f, const std::string& path) {
 }
 
 void fsync_path(const std::string& path) {
+    errno = 0;
     const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) throw IoError(path + ": cannot reopen to sync");
+    if (fd < 0) throw IoError(path + ": cannot reopen to sync" + os_cause());
     const int rc = ::fsync(fd);
+    const std::string cause = os_cause();
     ::close(fd);
-    if (rc != 0) throw IoError(path + ": fsync failed");
+    if (rc != 0) throw IoError(path + ": fsync failed" + cause);
 }
 
 }  // namespace
@@ -226,7 +228,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         throw;
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw IoError(path + ": cannot rename " + tmp + " into place");
+        throw IoError(path + ": cannot rename " + tmp + " into place" + os_cause());
     write_xdmf_sidecar(path, static_cast<long>(sim.p.size()), sim.time());
 }
 

@@ -19,8 +19,9 @@ void write_xdmf_sidecar(const std::string& h5_path, long n, double time) {
     const std::string file = std::filesystem::path(h5_path).filename().string();
     const std::string tmp = path + ".tmp";
     {
+        errno = 0;
         std::ofstream out(tmp);
-        if (!out) throw IoError(path + ": cannot write the XDMF sidecar");
+        if (!out) throw IoError(path + ": cannot write the XDMF sidecar" + os_cause());
         auto item = [&](const char* name, const char* type, int cols, const char* dataset) {
             out << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << type
                 << "\" Center=\"Node\">\n"
@@ -47,11 +48,11 @@ void write_xdmf_sidecar(const std::string& h5_path, long n, double time) {
         out.close();
         if (!out) {
             std::remove(tmp.c_str());
-            throw IoError(path + ": write failed");
+            throw IoError(path + ": write failed" + os_cause());
         }
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw IoError(path + ": cannot rename the XDMF sidecar into place");
+        throw IoError(path + ": cannot rename the XDMF sidecar into place" + os_cause());
 }
 
 }  // namespace gouge

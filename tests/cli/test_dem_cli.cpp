@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 using namespace gouge::test;
 namespace fs = std::filesystem;
@@ -154,6 +156,47 @@ TEST_F(DemCli, AStopSignalEndsTheRunCleanlyWithoutItsOutput) {
         }
         EXPECT_GT(checkpoints, 0);
     }
+}
+
+// A failing disk without root: tests/support/fault_inject.c fails the Nth write or sync of a file
+// (and every later one). Each write path of `dem run` — the run file, its fsync, the XDMF
+// sidecar, a checkpoint — ends with exit 1 and one line naming the file and the system's cause,
+// and leaves no temporary file and no half-written result under a final name.
+TEST_F(DemCli, AFailingWriteOrSyncEndsTheRunWithTheFileAndTheCause) {
+    const std::string scene = scene_file(small_scene());
+    struct Case {
+        std::string fault, file, cause;
+        bool run_file_kept;  // the run file is whole; only its sidecar failed
+    };
+    const std::vector<Case> cases = {
+        {"write:1:ENOSPC:run.h5", "run.h5.tmp", "No space left on device", false},
+        {"write:12:EIO:run.h5", "run.h5.tmp", "Input/output error", false},
+        {"sync:1:EIO:run.h5", "run.h5.tmp: fsync failed", "Input/output error", false},
+        {"write:1:ENOSPC:run.xmf", "run.xmf", "No space left on device", true},
+        {"write:3:ENOSPC:run_0000", "run_0000", "No space left on device", false},
+    };
+    for (const Case& c : cases) {
+        fs::remove_all(dir / "out");
+        fs::create_directories(dir / "out");
+        const CommandResult r = run_command(
+            "GOUGE_FAULT='" + c.fault + "' LD_PRELOAD=" + GOUGE_FAULT_LIB +
+            " ASAN_OPTIONS=${ASAN_OPTIONS}:verify_asan_link_order=0 " + dem + " run " + scene +
+            " --out " + (dir / "out" / "run.h5").string() + " --checkpoint-every 0.001");
+        EXPECT_EQ(r.exit_code, 1) << c.fault << ": " << r.out;
+        const std::string last = r.out.substr(r.out.rfind("error: "));
+        EXPECT_NE(last.find(c.file), std::string::npos) << c.fault << ": " << r.out;
+        EXPECT_NE(last.find(c.cause), std::string::npos) << c.fault << ": " << r.out;
+        EXPECT_EQ(std::count(last.begin(), last.end(), '\n'), 1) << last;
+        for (const auto& e : fs::directory_iterator(dir / "out"))
+            EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << c.fault;
+        EXPECT_EQ(fs::exists(dir / "out" / "run.h5"), c.run_file_kept) << c.fault;
+    }
+    // Without the fault the same command writes the run.
+    fs::remove_all(dir / "out");
+    fs::create_directories(dir / "out");
+    EXPECT_EQ(run_command(dem + " run " + scene + " --out " + (dir / "out" / "run.h5").string())
+                  .exit_code,
+              0);
 }
 
 TEST_F(DemCli, UnknownKeyIsRejectedWithFileAndPath) {

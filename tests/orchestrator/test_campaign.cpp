@@ -296,6 +296,44 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
     run_command("umount " + mnt.string());
 }
 
+// A failing disk without root (tests/support/fault_inject.c): a checkpoint that cannot be written
+// fails its run (recorded as failed, retried once), a database commit that fails stops the
+// campaign with the database named; both exit 1 with the cause and leave no temporary file, and
+// once the fault is gone a resume gives the undisturbed table.
+TEST_F(Campaign, AFailingCheckpointOrDatabaseWriteStopsCleanlyAndAResumeGivesTheSameTable) {
+    const std::string preload = std::string("LD_PRELOAD=") + GOUGE_FAULT_LIB +
+                                " ASAN_OPTIONS=${ASAN_OPTIONS}:verify_asan_link_order=0 ";
+    auto stray_tmp = [](const fs::path& d) {
+        int n = 0;
+        for (const auto& e : fs::recursive_directory_iterator(d))
+            n += e.path().string().find(".tmp") != std::string::npos;
+        return n;
+    };
+    struct Case {
+        std::string name, fault, file, cause;
+    };
+    for (const Case& c :
+         {Case{"checkpoint_fault", "write:1:ENOSPC:/cp_", "/cp_", "No space left on device"},
+          Case{"database_fault", "write:120:EIO:campaign.db", "campaign.db", "disk I/O error"}}) {
+        const fs::path dir = *root / c.name;
+        fs::remove_all(dir);
+        const CommandResult r =
+            run_command("GOUGE_FAULT='" + c.fault + "' " + preload + bin + " run " + smoke +
+                        " --workdir " + dir.string() + " --threads-per-run 1");
+        EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.out;
+        const size_t at = r.out.find(c.cause);
+        ASSERT_NE(at, std::string::npos) << c.name << ": " << r.out;
+        const std::string line = r.out.substr(r.out.rfind('\n', at) + 1,
+                                              r.out.find('\n', at) - r.out.rfind('\n', at) - 1);
+        EXPECT_NE(line.find(c.file), std::string::npos) << line;
+        EXPECT_EQ(stray_tmp(dir), 0) << c.name;
+        const CommandResult st = run_command(bin + " status " + dir.string());
+        EXPECT_EQ(st.exit_code, 0) << st.out;
+        EXPECT_EQ(st.out.find("running="), std::string::npos) << st.out;
+        resume_gives_the_baseline(dir);
+    }
+}
+
 // Files of finished stages deleted or corrupted between two `campaign run`s: the resume reads
 // every one whole against its checksums, says which are broken, runs again only those runs (the
 // reference from its latest checkpoint) and ends with the undisturbed table.
