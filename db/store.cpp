@@ -68,7 +68,9 @@ int schema_version(Connection& c) {
     return static_cast<int>(v.integer(0));
 }
 
-int Store::schema_version() { return db::schema_version(c_); }
+int Store::schema_version() {
+    return db::schema_version(c_);
+}
 
 void Store::migrate() {
     const int have = schema_version();

@@ -351,8 +351,7 @@ int main(int argc, char** argv) {
                                   "whose setup failed: `campaign run FILE --workdir " + dir +
                                   "` sets it up again)");
             code = do_run(dir + "/campaign.json", dir, jobs, threads, rank, ranks);
-        }
-        else if (rank > 0)
+        } else if (rank > 0)
             code = 0;
         else if (*status)
             code = do_status(dir);
