@@ -14,6 +14,7 @@ add_library(gouge_solver STATIC
     io/json_reader.cpp
     io/particle_file.cpp
     io/scene_loader.cpp
+    io/cost_guard.cpp
     io/drive_reader.cpp
     io/material_reader.cpp
     io/xdmf.cpp

@@ -4,6 +4,7 @@
 #include "core/errors.hpp"
 #include "core/stop.hpp"
 #include "engine/runner.hpp"
+#include "io/cost_guard.hpp"
 #include "io/drive_reader.hpp"
 #include "io/inspect.hpp"
 #include "io/run_file.hpp"
@@ -14,6 +15,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 using namespace gouge;
 
@@ -49,7 +51,7 @@ int run_command(const RunOptions& o) {
             prov = current_provenance(scene);
         }
     } else {
-        LoadedScene loaded = load_scene(o.scene);
+        LoadedScene loaded = load_scene(o.scene, LoadOptions{o.force});
         sim = std::move(loaded.sim);
         scene = std::move(loaded.scene);
         scene_steps = loaded.steps;
@@ -57,14 +59,23 @@ int run_command(const RunOptions& o) {
         prov = current_provenance(scene);
         origin = o.scene;
         if (!o.force) check_time_step(sim, loaded.dt_safety, origin);
-        sim.prepare();
     }
     std::int64_t n = scene_steps;
     if (o.steps >= 0) n = o.steps;
-    if (!std::isnan(o.until)) n = std::llround(o.until / sim.dt) - sim.step;
+    if (!std::isnan(o.until)) {
+        if (!(o.until / sim.dt < 4e18)) {
+            std::ostringstream msg;
+            msg << origin << ": --until " << o.until << " with dt = " << sim.dt
+                << " gives more than 4e18 steps";
+            throw ConfigError(msg.str());
+        }
+        n = std::llround(o.until / sim.dt) - sim.step;
+    }
     if (n < 0)
         throw ConfigError(origin + ": --until is before the current time " +
                           std::to_string(sim.time()));
+    check_length(static_cast<double>(sim.p.size()), static_cast<double>(n), origin, o.force);
+    if (o.restart.empty()) sim.prepare();  // the pair list: only once the run is known to be sane
     const StabilityEstimate est = sim.stability();
     std::cerr << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
               << prov.scene_hash << (prov.run_id.empty() ? "" : " run " + prov.run_id) << "\n"
@@ -108,7 +119,9 @@ int main(int argc, char** argv) {
     run->add_option("--until", o.until, "run until this absolute time (t0)")->excludes(o_steps);
     run->add_option("--threads", o.threads, "OpenMP threads (default: all cores)")
         ->check(CLI::PositiveNumber);
-    run->add_flag("--force", o.force, "run even if dt exceeds the stable fraction");
+    run->add_flag("--force", o.force,
+                  "run even if dt exceeds the stable fraction, or the scene's estimated memory "
+                  "or particle-steps exceed the guards (half the RAM; 1e13)");
     run->add_option("--checkpoint-every", o.checkpoint_every, "write a checkpoint every T (t0)")
         ->check(CLI::PositiveNumber);
     run->add_option("--checkpoint-at", o.checkpoint_at, "write checkpoints at these times (t0)")

@@ -1,6 +1,7 @@
 #include "io/scene_loader.hpp"
 
 #include "core/errors.hpp"
+#include "io/cost_guard.hpp"
 #include "io/drive_reader.hpp"
 #include "io/json_reader.hpp"
 #include "io/material_reader.hpp"
@@ -34,7 +35,8 @@ int axis_of(const std::string& a) {
     return a == "x" ? 0 : a == "y" ? 1 : 2;
 }
 
-void read_particles(JsonReader& r, const json& doc, const std::string& folder, Particles& p) {
+void read_particles(JsonReader& r, const json& doc, const std::string& folder,
+                    const LoadOptions& options, Particles& p) {
     const json& src = doc.contains("particles") ? doc.at("particles") : json();
     if (!r.object(src, "/particles", {"file", "inline", "generate"})) return;
     if (src.contains("generate")) {
@@ -71,6 +73,7 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder, P
         range("gouge_radii", spec.gouge_rmin, spec.gouge_rmax);
         if (!r.ok()) return;
         try {
+            check_memory(estimated_particle_count(spec), "generate", options.force);
             p = generate_sheared_layer(spec, nullptr);
         } catch (const ConfigError& e) {
             r.error(gp, e.what());
@@ -120,14 +123,15 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder, P
 
 }  // namespace
 
-LoadedScene load_scene(const std::string& path) {
+LoadedScene load_scene(const std::string& path, const LoadOptions& options) {
     JsonReader r(path);
     const json doc = r.parse(read_text(path));
     r.finish();
-    return load_scene(doc, path, fs::path(path).parent_path().string());
+    return load_scene(doc, path, fs::path(path).parent_path().string(), options);
 }
 
-LoadedScene load_scene(const json& doc, const std::string& origin, const std::string& folder) {
+LoadedScene load_scene(const json& doc, const std::string& origin, const std::string& folder,
+                       const LoadOptions& options) {
     JsonReader r(origin);
     LoadedScene out;
     out.scene = doc;
@@ -137,7 +141,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                    "bonds", "damping", "boundary_sets", "observe", "run", "description"}))
         r.finish();
 
-    read_particles(r, doc, folder, sim.p);
+    read_particles(r, doc, folder, options, sim.p);
     r.finish();  // nothing below makes sense without particles
     Particles& p = sim.p;
     const double density = r.number(doc, "", "density", 1.0, positive("M0/L0^3"));
@@ -235,7 +239,14 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             r.error("/run", "give either steps or until, not both");
         if (run.contains("until")) {
             const double until = r.number(run, "/run", "until", std::nullopt, positive("t0"));
-            out.steps = static_cast<std::int64_t>(std::llround(until / sim.dt));
+            if (until / sim.dt < 4e18)
+                out.steps = static_cast<std::int64_t>(std::llround(until / sim.dt));
+            else {
+                std::ostringstream dt;
+                dt << sim.dt;
+                r.error("/run/until", run.at("until"),
+                        "with /run/dt = " + dt.str() + " gives more than 4e18 steps");
+            }
         } else {
             out.steps = r.integer(run, "/run", "steps", 0, 0);
         }
@@ -340,6 +351,13 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
 
 void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin) {
     const StabilityEstimate est = sim.stability();
+    if (std::isfinite(est.critical_dt) && sim.dt < min_dt_fraction * est.critical_dt) {
+        std::ostringstream msg;
+        msg << origin << ": /run/dt = " << sim.dt << ": below " << min_dt_fraction
+            << " x the critical step " << est.critical_dt
+            << " (nothing would move in any run of sane length); pass --force to run anyway";
+        throw ConfigError(msg.str());
+    }
     if (!(sim.dt > dt_safety * est.critical_dt)) return;
     std::ostringstream msg;
     msg << origin << ": /run/dt = " << sim.dt << ": must be <= " << dt_safety * est.critical_dt

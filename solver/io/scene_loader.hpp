@@ -21,13 +21,19 @@ struct LoadedScene {
     std::optional<SettleRule> settle;  // run.settle: stop once consolidated
 };
 
+struct LoadOptions {
+    bool force = false;  // lift the memory guard of io/cost_guard.hpp on generated particles
+};
+
 // Reads the scene file. Particle files are resolved relative to the scene file's folder.
-LoadedScene load_scene(const std::string& path);
+LoadedScene load_scene(const std::string& path, const LoadOptions& options = {});
 // Same, from a parsed document (`origin` names it in messages; `folder` resolves relative paths).
 LoadedScene load_scene(const nlohmann::json& doc, const std::string& origin,
-                       const std::string& folder);
+                       const std::string& folder, const LoadOptions& options = {});
 
-// Refuses a dt above the safety fraction of the critical step (ConfigError naming the particle).
+// Refuses a dt above the safety fraction of the critical step (ConfigError naming the particle),
+// or below min_dt_fraction of it.
+inline constexpr double min_dt_fraction = 1e-6;
 void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin);
 
 }  // namespace gouge

@@ -68,6 +68,22 @@ SizeDistribution size_distribution(const std::string& name, const std::vector<do
     return d;
 }
 
+double estimated_particle_count(const ShearedLayerSpec& s) {
+    // Mean sphere volume of radii uniform in [lo, hi]: (4/3) pi <r^3>, <r^3> = (hi^4 - lo^4) /
+    // (4 (hi - lo)).
+    auto mean_volume = [](double lo, double hi) {
+        const double r3 =
+            hi > lo ? (hi * hi * hi * hi - lo * lo * lo * lo) / (4.0 * (hi - lo)) : lo * lo * lo;
+        return 4.0 / 3.0 * std::numbers::pi * r3;
+    };
+    const double hcp = 2.0 * s.hcp_sheets * (s.lx / 2.0) * (s.lz / std::sqrt(3.0) + 1.0);
+    const double band = 0.65 * s.lx * s.lz;
+    return hcp +
+           2.0 * band * (s.roughness_thickness + 1.0) /
+               mean_volume(s.roughness_rmin, s.roughness_rmax) +
+           band * s.gouge_thickness / mean_volume(s.gouge_rmin, s.gouge_rmax);
+}
+
 Particles generate_sheared_layer(const ShearedLayerSpec& s, ShearedLayerReport* report) {
     if (std::abs(s.lx / 2.0 - std::round(s.lx / 2.0)) > 1e-9)
         throw ConfigError("generate: lx = " + std::to_string(s.lx) +

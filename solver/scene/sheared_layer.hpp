@@ -49,6 +49,10 @@ struct ShearedLayerReport {
 // ids 1..N bottom to top; density 1. Y runs from 0 (below the substrate) upwards.
 Particles generate_sheared_layer(const ShearedLayerSpec& spec, ShearedLayerReport* report);
 
+// About how many particles the spec generates (an upper estimate: HCP rows, and the roughness and
+// gouge bands filled to 65 % by their mean sphere volume), computed before generating anything.
+double estimated_particle_count(const ShearedLayerSpec& spec);
+
 SizeDistribution size_distribution(const std::string& name, const std::vector<double>& radii,
                                    double lo, double hi, int bins);
 

@@ -199,6 +199,40 @@ TEST_F(DemCli, AFailingWriteOrSyncEndsTheRunWithTheFileAndTheCause) {
               0);
 }
 
+// Input that parses but asks for the absurd is refused with exit 2 before any work, by the
+// stated rules of io/cost_guard.hpp; --force lifts them.
+TEST_F(DemCli, AbsurdRequestsAreRefusedBeforeAnyWorkAndForceLiftsTheGuards) {
+    auto refused = [&](const json& scene, const std::string& extra, const std::string& what) {
+        const auto start = std::chrono::steady_clock::now();
+        const CommandResult r = run_command(dem + " run " + scene_file(scene) + " --out " +
+                                            (dir / "absurd.h5").string() + " " + extra);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        EXPECT_EQ(r.exit_code, 2) << what << ": " << r.out;
+        EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
+        EXPECT_LT(seconds, 5.0) << what;
+        EXPECT_FALSE(fs::exists(dir / "absurd.h5"));
+    };
+    json tiny_dt = small_scene();
+    tiny_dt["run"]["dt"] = 1e-300;
+    refused(tiny_dt, "", "/run/dt = 1e-300: below 1e-06 x the critical step");
+    json endless = small_scene();
+    endless["run"].erase("steps");
+    endless["run"]["until"] = 1e300;
+    refused(endless, "", "/run/until = 1e+300: with /run/dt = 1.5e-05 gives more than 4e18 steps");
+    refused(small_scene(), "--steps 1000000000000",
+            "particle-steps, above the cap of 1e+13 (about 12 days at 1e7 particle-steps/s)");
+    refused(small_scene(), "--until 1e300", "gives more than 4e18 steps");
+    json dust =
+        json::parse(read_text(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json"));
+    dust["particles"]["generate"]["gouge_radii"] = {1e-9, 2e-9};
+    refused(dust, "", "/particles/generate: generate: about 5.");
+    // Forced, the tiny step runs (for the steps asked).
+    const CommandResult forced = run_command(dem + " run " + scene_file(tiny_dt) + " --out " +
+                                             (dir / "forced.h5").string() + " --steps 5 --force");
+    EXPECT_EQ(forced.exit_code, 0) << forced.out;
+}
+
 TEST_F(DemCli, UnknownKeyIsRejectedWithFileAndPath) {
     json s = small_scene();
     s["run"]["dtt"] = 1e-5;

@@ -119,3 +119,17 @@ TEST(ShearedLayer, OuterSheetsAreSelectableBoundarySets) {
 }
 
 }  // namespace
+
+// The cost guard's estimate (io/cost_guard.hpp) is an upper estimate of what is generated, and
+// not a wild one: within 1x-1.6x of the real count for the smoke-sized and the paper-sized layer.
+TEST(ShearedLayer, TheEstimatedCountBoundsTheGeneratedOneFromAbove) {
+    for (const double lx : {12.0, 70.0}) {
+        ShearedLayerSpec spec;
+        spec.lx = lx;
+        spec.gouge_thickness = lx == 12.0 ? 2.0 : 10.0;
+        const double estimate = estimated_particle_count(spec);
+        const double real = static_cast<double>(generate_sheared_layer(spec, nullptr).size());
+        EXPECT_GE(estimate, real) << lx;
+        EXPECT_LE(estimate, 1.6 * real) << lx;
+    }
+}
