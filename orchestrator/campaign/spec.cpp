@@ -28,7 +28,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
         r.finish();
     s.name = r.string(doc, "", "name", std::nullopt);
     if (!s.name.empty() && s.name.find_first_of("/\\ ") != std::string::npos)
-        r.error("/name", doc.at("name"), "must be a plain name (no spaces or slashes)");
+        r.error("/name", doc.value("name", json()), "must be a plain name (no spaces or slashes)");
     s.description = r.string(doc, "", "description", "");
 
     // The scene: a file (relative to the campaign file) or the scene document itself (as in the
@@ -42,7 +42,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
         fs::path sp(scene);
         if (sp.is_relative()) sp = fs::path(folder) / sp;
         if (!fs::exists(sp)) {
-            r.error("/scene", doc.at("scene"),
+            r.error("/scene", doc.value("scene", json()),
                     "must name an existing scene file (" + sp.string() + ")");
         } else {
             try {
@@ -169,7 +169,7 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
             const double p = r.number(vt[k], path, "pressure_MPa", std::nullopt, positive("MPa"));
             const auto it = std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), p);
             if (it == s.pressures_mpa.end()) {
-                r.error(path + "/pressure_MPa", vt[k].at("pressure_MPa"),
+                r.error(path + "/pressure_MPa", vt[k].value("pressure_MPa", json()),
                         "must be one of /pressures_MPa");
                 continue;
             }
@@ -194,7 +194,8 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
                             std::to_string(s.vibration.fork_lead) + ", " +
                             std::to_string(s.shear.duration - 0.1) + "]");
     s.twins = static_cast<int>(r.integer(doc, "", "twins", 0, 0));
-    if (s.twins > 10) r.error("/twins", doc.at("twins"), "must be an integer in [0, 10]");
+    if (s.twins > 10)
+        r.error("/twins", doc.value("twins", json()), "must be an integer in [0, 10]");
     s.twin_nudge = r.number(doc, "", "twin_nudge", s.twin_nudge, in_range(1e-15, 1e-6, "L0"));
     s.extension = r.number(doc, "", "extension", s.extension, non_negative("t0"));
     s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));

@@ -127,12 +127,16 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
         if (!r.object(s, sp, {"name", "x", "y", "z"})) continue;
+        if (!s.contains("name")) {
+            r.error(sp, "needs a \"name\": the boundary set to drive");
+            continue;
+        }
         const std::string name = r.string(s, sp, "name", std::nullopt);
         const int index = sim.set_index(name);
         if (index < 0) {
             std::string names;
             for (const auto& b : sim.sets) names += (names.empty() ? "" : ", ") + b.name;
-            r.error(sp + "/name", s.at("name"),
+            r.error(sp + "/name", s.value("name", json()),
                     "must name a boundary set of the run (" + names + ")");
             continue;
         }

@@ -22,7 +22,7 @@ std::string with_unit(const std::string& text, const std::string& unit) {
 nlohmann::json JsonReader::parse(const std::string& text) {
     try {
         return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // syntax, and numbers out of range (1e400)
         errors_.push_back(file_ + ": not valid JSON: " + e.what());
         return nullptr;
     }

@@ -20,7 +20,7 @@ HookeCundallStrack read_material(JsonReader& r, const json& m, const std::string
         h.mu_static = r.number(m, path, "mu_static", std::nullopt, non_negative());
         h.mu_dynamic = r.number(m, path, "mu_dynamic", std::nullopt, non_negative());
         if (h.mu_dynamic > h.mu_static)
-            r.error(path + "/mu_dynamic", m.at("mu_dynamic"),
+            r.error(path + "/mu_dynamic", m.value("mu_dynamic", json()),
                     "must be <= mu_static (" + std::to_string(h.mu_static) + ")");
     }
     return h;

@@ -279,7 +279,7 @@ RestoredRun read_run_file(const std::string& path) {
                       h5::attr_string(f, "/", "scene_hash"), h5::attr_string(f, "/", "run_id")};
     try {
         out.scene = json::parse(h5::read_string(f, "/scene"));
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {
         throw CorruptFileError(path + ": /scene is not valid JSON");
     }
     Simulation& sim = out.sim;

@@ -244,7 +244,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             else {
                 std::ostringstream dt;
                 dt << sim.dt;
-                r.error("/run/until", run.at("until"),
+                r.error("/run/until", run.value("until", json()),
                         "with /run/dt = " + dt.str() + " gives more than 4e18 steps");
             }
         } else {
@@ -277,7 +277,8 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         if (!r.object(s, sp, {"name", "select", "x", "y", "z"})) continue;
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
-        if (sim.set_index(bs.name) >= 0) r.error(sp + "/name", s.at("name"), "must be unique");
+        if (sim.set_index(bs.name) >= 0)
+            r.error(sp + "/name", s.value("name", json()), "must be unique");
         const json sel = s.value("select", json::object());
         const std::string selp = sp + "/select";
         if (r.object(sel, selp, {"groups", "y_min", "y_max", "ids", "outermost"})) {
@@ -337,12 +338,14 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     if (!stress_set.empty()) {
         sim.observe.stress_set = sim.set_index(stress_set);
         if (sim.observe.stress_set < 0)
-            r.error("/observe/stress_set", obs.at("stress_set"), "must name a boundary set");
+            r.error("/observe/stress_set", obs.value("stress_set", json()),
+                    "must name a boundary set");
     }
     if (!bottom_set.empty()) {
         sim.observe.bottom_set = sim.set_index(bottom_set);
         if (sim.observe.bottom_set < 0)
-            r.error("/observe/bottom_set", obs.at("bottom_set"), "must name a boundary set");
+            r.error("/observe/bottom_set", obs.value("bottom_set", json()),
+                    "must name a boundary set");
     }
     r.finish();
     for (BoundarySet& bs : sim.sets) attach(bs, p);

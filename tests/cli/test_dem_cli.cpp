@@ -233,6 +233,16 @@ TEST_F(DemCli, AbsurdRequestsAreRefusedBeforeAnyWorkAndForceLiftsTheGuards) {
     EXPECT_EQ(forced.exit_code, 0) << forced.out;
 }
 
+// Found by fuzzing (tests/fuzz/crashes/scene_json): a number beyond double range ended dem in
+// std::terminate; it is bad JSON, exit 2.
+TEST_F(DemCli, ANumberBeyondDoubleRangeIsBadJsonNotACrash) {
+    write_text(dir / "huge.json", R"({"run": {"dt": 1e400}})");
+    const CommandResult r = run_command(dem + " run " + (dir / "huge.json").string() + " --out " +
+                                        (dir / "huge.h5").string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("huge.json: not valid JSON"), std::string::npos) << r.out;
+}
+
 TEST_F(DemCli, UnknownKeyIsRejectedWithFileAndPath) {
     json s = small_scene();
     s["run"]["dtt"] = 1e-5;
