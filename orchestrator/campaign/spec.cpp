@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 Spec read_spec(const std::string& path) {
-    if (!fs::exists(path)) throw ConfigError(path + ": no such campaign file");
+    std::error_code ec;  // a name the system cannot even look up (too long) is missing too
+    if (!fs::exists(path, ec)) throw ConfigError(path + ": no such campaign file");
     return parse_spec(read_json_file(path), path, fs::path(path).parent_path().string());
 }
 
@@ -41,7 +42,8 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     } else if (!scene.empty()) {
         fs::path sp(scene);
         if (sp.is_relative()) sp = fs::path(folder) / sp;
-        if (!fs::exists(sp)) {
+        std::error_code ec;
+        if (!fs::exists(sp, ec)) {
             r.error("/scene", doc.value("scene", json()),
                     "must name an existing scene file (" + sp.string() + ")");
         } else {
