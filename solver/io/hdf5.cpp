@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 namespace gouge::h5 {
 
@@ -61,6 +62,9 @@ File File::open_read(const std::string& path) {
     if (id < 0)
         throw CorruptFileError(path + ": not a readable HDF5 file (missing, truncated or corrupt)");
     f.h_ = Handle(id, H5Fclose);
+    std::error_code ec;
+    f.bytes_ = std::filesystem::file_size(path, ec);
+    if (ec) f.bytes_ = 0;
     return f;
 }
 
@@ -175,14 +179,18 @@ std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shap
     return out;
 }
 
-void collect_datasets(const File& f, const std::string& group, std::vector<std::string>& out) {
+void collect_datasets(const File& f, const std::string& group, std::vector<std::string>& out,
+                      int depth = 0) {
+    if (depth > 8)  // gouge's files nest three deep; a corrupt file may link a group into itself
+        throw CorruptFileError(f.path() + ": groups nested deeper than 8 at " + group +
+                               " (corrupt)");
     for (const std::string& name : children(f, group)) {
         const std::string path = (group == "/" ? "/" : group + "/") + name;
         Handle o(H5Oopen(f.id(), path.c_str(), H5P_DEFAULT), H5Oclose);
         if (!o.valid()) throw CorruptFileError(f.path() + ": cannot open object " + path);
         const H5I_type_t type = H5Iget_type(o.id());
         if (type == H5I_GROUP)
-            collect_datasets(f, path, out);
+            collect_datasets(f, path, out, depth + 1);
         else if (type == H5I_DATASET)
             out.push_back(path);
     }
@@ -228,6 +236,10 @@ std::uint64_t verify_checksums(const File& f) {
         const hssize_t n = H5Sget_simple_extent_npoints(space.id());
         if (!type.valid() || !space.valid() || n < 0)
             throw CorruptFileError(f.path() + ": cannot read the layout of dataset " + path);
+        if (static_cast<long double>(n) * H5Tget_size(type.id()) >
+            static_cast<long double>(f.bytes()))
+            throw CorruptFileError(f.path() + ": dataset " + path + " declares more bytes than " +
+                                   "the file holds (corrupt)");
         buffer.resize(static_cast<size_t>(n) * H5Tget_size(type.id()));
         if (!buffer.empty() &&
             H5Dread(ds.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
@@ -272,6 +284,11 @@ Shape shape(const File& f, const std::string& path) {
     if (rank < 1 || rank > 2) throw CorruptFileError(f.path() + ": bad rank of " + path);
     hsize_t dims[2] = {0, 1};
     H5Sget_simple_extent_dims(space.id(), dims, nullptr);
+    if (static_cast<long double>(dims[0]) * dims[1] > static_cast<long double>(f.bytes()))
+        throw CorruptFileError(f.path() + ": dataset " + path + " declares " +
+                               std::to_string(dims[0]) + " x " + std::to_string(dims[1]) +
+                               " values, more than the file's " + std::to_string(f.bytes()) +
+                               " bytes hold (corrupt)");
     return {static_cast<size_t>(dims[0]), rank == 2 ? static_cast<size_t>(dims[1]) : 1};
 }
 

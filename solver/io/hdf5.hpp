@@ -42,12 +42,16 @@ public:
     static File open_read(const std::string& path);  // CorruptFileError if not HDF5
     hid_t id() const { return h_.id(); }
     const std::string& path() const { return path_; }
+    // Bytes of the file on disk when opened for reading: no dataset in it can hold more (a
+    // corrupt header declaring more is refused before anything is allocated).
+    std::uint64_t bytes() const { return bytes_; }
     void flush();
     void close();  // throws IoError if the last writes fail
 
 private:
     Handle h_;
     std::string path_;
+    std::uint64_t bytes_ = 0;
 };
 
 // Groups are addressed by path from the file root ("/state").

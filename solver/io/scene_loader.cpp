@@ -92,10 +92,14 @@ void read_particles(JsonReader& r, const json& doc, const std::string& folder,
             const json& row = rows[k];
             const std::string rp = "/particles/inline/" + std::to_string(k);
             const bool shape = row.is_array() && (row.size() == 6 || row.size() == 12);
-            bool numbers = shape;
-            for (size_t c = 0; shape && c < row.size(); ++c)
+            // id and group code integers (a float beyond int range is not converted: found by
+            // fuzzing), the rest numbers.
+            bool numbers = shape && row[0].is_number_integer() && row[5].is_number_integer();
+            for (size_t c = 0; numbers && c < row.size(); ++c)
                 numbers = numbers && row[c].is_number();
-            const auto g = numbers ? group_from_code(row[5].get<int>()) : std::nullopt;
+            const std::int64_t code = numbers ? row[5].get<std::int64_t>() : -1;
+            const auto g =
+                code >= 0 && code <= 4 ? group_from_code(static_cast<int>(code)) : std::nullopt;
             if (!numbers || !g || !(row[4].get<double>() > 0)) {
                 r.error(rp, row,
                         "must be [id, x, y, z, radius > 0, group code 0..4] (+ vx vy vz wx wy wz)");
