@@ -1,5 +1,29 @@
 include(GoogleTest)
 
+# Fuzz targets (tests/fuzz): every reader of outside input. Replayed on their saved inputs by the
+# test build; libFuzzer executables only in the fuzzing build (GOUGE_FUZZ=ON, scripts/fuzz).
+file(GLOB fuzz_target_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/targets/*.cpp)
+add_library(gouge_fuzz_targets STATIC ${fuzz_target_sources})
+target_include_directories(gouge_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_link_libraries(gouge_fuzz_targets PUBLIC gouge_orchestrator PRIVATE gouge_warnings)
+target_compile_definitions(gouge_fuzz_targets PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(GOUGE_FUZZ)
+    foreach(target scene_json drive_patch campaign_json particle_file run_file sql_query)
+        add_executable(fuzz_${target} fuzz/libfuzzer_main.cpp)
+        target_compile_definitions(fuzz_${target} PRIVATE GOUGE_FUZZ_TARGET=${target})
+        target_link_libraries(fuzz_${target} PRIVATE gouge_fuzz_targets)
+        target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+        set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                        ${CMAKE_BINARY_DIR}/bin)
+    endforeach()
+    return()  # the fuzzing build builds nothing else of tests/
+endif()
+add_executable(test_fuzz_corpora fuzz/test_corpora.cpp)
+target_link_libraries(test_fuzz_corpora PRIVATE gouge_fuzz_targets GTest::gtest_main
+                                                gouge_warnings)
+target_compile_definitions(test_fuzz_corpora PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_corpora PROPERTIES LABELS fuzz DISCOVERY_TIMEOUT 60)
+
 # One executable per tier; ctest labels by tier (unit, physics, restart, orchestrator, cli).
 # I/O fault injection (LD_PRELOAD), for the tests of a failing disk without root. Built without
 # the sanitizers: it is preloaded into processes that may or may not carry them.
