@@ -158,6 +158,21 @@ Handle open_dataset(const File& f, const std::string& path) {
     return ds;
 }
 
+// The dataset's stored checksum against its bytes as read (CorruptFileError if absent or not
+// equal).
+void check_checksum(const File& f, const Handle& ds, const std::string& path, const void* data,
+                    size_t bytes) {
+    std::int64_t stored = 0;
+    if (H5Aexists(ds.id(), "fnv1a64") <= 0)
+        throw CorruptFileError(f.path() + ": dataset " + path + " has no checksum");
+    Handle a(H5Aopen(ds.id(), "fnv1a64", H5P_DEFAULT), H5Aclose);
+    if (!a.valid() || H5Aread(a.id(), H5T_NATIVE_INT64, &stored) < 0)
+        throw CorruptFileError(f.path() + ": cannot read the checksum of " + path);
+    if (stored != fnv1a64(data, bytes))
+        throw CorruptFileError(f.path() + ": checksum mismatch in dataset " + path +
+                               " (the file is corrupt)");
+}
+
 template <class T>
 std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shape* s) {
     const Shape sh = shape(f, path);
@@ -167,15 +182,7 @@ std::vector<T> read_raw(const File& f, const std::string& path, hid_t type, Shap
     if (!out.empty() && H5Dread(ds.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
         throw CorruptFileError(f.path() + ": cannot read dataset " + path +
                                " (truncated or corrupt)");
-    std::int64_t stored = 0;
-    if (H5Aexists(ds.id(), "fnv1a64") <= 0)
-        throw CorruptFileError(f.path() + ": dataset " + path + " has no checksum");
-    Handle a(H5Aopen(ds.id(), "fnv1a64", H5P_DEFAULT), H5Aclose);
-    if (!a.valid() || H5Aread(a.id(), H5T_NATIVE_INT64, &stored) < 0)
-        throw CorruptFileError(f.path() + ": cannot read the checksum of " + path);
-    if (stored != fnv1a64(out.data(), out.size() * sizeof(T)))
-        throw CorruptFileError(f.path() + ": checksum mismatch in dataset " + path +
-                               " (the file is corrupt)");
+    check_checksum(f, ds, path, out.data(), out.size() * sizeof(T));
     return out;
 }
 
@@ -245,15 +252,7 @@ std::uint64_t verify_checksums(const File& f) {
             H5Dread(ds.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
             throw CorruptFileError(f.path() + ": cannot read dataset " + path +
                                    " (truncated or corrupt)");
-        std::int64_t stored = 0;
-        if (H5Aexists(ds.id(), "fnv1a64") <= 0)
-            throw CorruptFileError(f.path() + ": dataset " + path + " has no checksum");
-        Handle a(H5Aopen(ds.id(), "fnv1a64", H5P_DEFAULT), H5Aclose);
-        if (!a.valid() || H5Aread(a.id(), H5T_NATIVE_INT64, &stored) < 0)
-            throw CorruptFileError(f.path() + ": cannot read the checksum of " + path);
-        if (stored != fnv1a64(buffer.data(), buffer.size()))
-            throw CorruptFileError(f.path() + ": checksum mismatch in dataset " + path +
-                                   " (the file is corrupt)");
+        check_checksum(f, ds, path, buffer.data(), buffer.size());
         bytes += buffer.size();
     }
     return bytes;
