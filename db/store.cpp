@@ -169,17 +169,24 @@ double Store::time_end(const std::string& id) {
 
 void Store::mark_running(const std::string& id) {
     Statement s(c_, "UPDATE runs SET state = 'running', attempts = attempts + 1, started = ?, "
-                    "progress = 0, error = NULL WHERE id = ?");
+                    "progress = 0, seconds = 0, steps = 0, error = NULL WHERE id = ?");
     s.bind_all({now(), id}).run();
 }
 
-void Store::set_progress(const std::string& id, double progress, const std::string& checkpoint) {
+void Store::set_progress(const std::string& id, const Progress& progress,
+                         const std::string& checkpoint) {
     Statement s(c_, checkpoint.empty()
-                        ? "UPDATE runs SET progress = ?1 WHERE id = ?3"
-                        : "UPDATE runs SET progress = ?1, checkpoint = ?2 WHERE id = ?3");
-    s.bind(1, progress);
+                        ? "UPDATE runs SET progress = ?1, seconds = ?4, steps = ?5, particles = ?6 "
+                          "WHERE id = ?3"
+                        : "UPDATE runs SET progress = ?1, checkpoint = ?2, seconds = ?4, "
+                          "steps = ?5, particles = ?6 WHERE id = ?3");
+    s.bind(1, progress.fraction);
     if (!checkpoint.empty()) s.bind(2, checkpoint);
-    s.bind(3, id).run();
+    s.bind(3, id);
+    s.bind(4, progress.seconds);
+    s.bind(5, progress.steps);
+    s.bind(6, progress.particles);
+    s.run();
 }
 
 void Store::mark_done(const std::string& id, const std::string& output, double seconds,

@@ -28,6 +28,11 @@ struct RunRow {
     std::string params_json;
 };
 
+struct Progress {
+    double fraction = 0, seconds = 0;
+    std::int64_t steps = 0, particles = 0;
+};
+
 struct Measures {
     double window_begin = 0, window_end = 0, mu_start = 0;
     double friction_drop = 0, friction_drop_start = 0, stress_drop = 0;
@@ -74,7 +79,10 @@ public:
     double time_end(const std::string& id);
 
     void mark_running(const std::string& id);
-    void set_progress(const std::string& id, double progress, const std::string& checkpoint);
+    // A running attempt's progress (0..1), and its steps and wall seconds so far and particle
+    // count (the rate `campaign status` reports), with its latest checkpoint when it made one.
+    void set_progress(const std::string& id, const Progress& progress,
+                      const std::string& checkpoint);
     // Marks done; with measures, both in one transaction.
     void mark_done(const std::string& id, const std::string& output, double seconds,
                    std::int64_t steps, std::int64_t particles, const nlohmann::json& provenance,

@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
@@ -158,36 +159,34 @@ std::string wall_time(double seconds) {
     return buf;
 }
 
-// The ETA from the remaining particle-steps and the rate measured on the runs done so far.
+// The ETA from the remaining particle-steps and the measured rate (plan::measured_rate).
 void print_eta(const std::string& dir, const std::vector<db::RunRow>& runs, db::Store& store) {
-    double steps = 0, seconds = 0;
-    std::int64_t particles = 0;
-    int running = 0;
     const bool active = folder_in_use(plan::Layout{dir});
-    for (const auto& r : runs) {
-        running += active && r.state == "running";
-        if (r.state != "done" || r.seconds <= 0) continue;
-        steps += static_cast<double>(r.steps);
-        seconds += r.seconds;
-        particles = std::max(particles, r.particles);
-    }
+    const int running =
+        active ? static_cast<int>(std::count_if(runs.begin(), runs.end(),
+                                                [](const auto& r) { return r.state == "running"; }))
+               : 0;
     const campaign::Spec spec = campaign::read_spec(plan::Layout{dir}.spec());
     const plan::RemainingWork left = plan::remaining_work(spec, runs, store);
     if (left.steps <= 0) return;
-    if (seconds <= 0 || particles <= 0) {
-        std::cout << "  eta: once the first run is done (it measures the rate)\n";
+    const plan::MeasuredRate rate = plan::measured_rate(runs, running > 0);
+    if (rate.steps_per_second <= 0) {
+        std::cout << "  eta: once a run has made its first checkpoint or finished (it measures "
+                     "the rate)\n";
         return;
     }
-    const double rate = steps / seconds;  // steps per second of one run
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int slots = running > 0 ? running : cores;
-    char line[320];
+    const double per_run = rate.steps_per_second * static_cast<double>(rate.particles);
+    char line[360];
     std::snprintf(line, sizeof line,
-                  "  remaining: %s%.3g particle-steps; measured %.3g particle-steps/s per run\n"
+                  "  remaining: %s%.3g particle-steps; measured %.3g particle-steps/s per run "
+                  "(%s)\n"
                   "  eta: %s%s of wall time at %d run%s at once%s\n",
-                  left.upper_bound ? "at most " : "", left.steps * particles, rate * particles,
+                  left.upper_bound ? "at most " : "", left.steps * rate.particles, per_run,
+                  rate.from_running ? "the runs in flight" : "the runs done",
                   left.upper_bound ? "at most " : "about ",
-                  wall_time(plan::eta_seconds(left, rate, slots)).c_str(), slots,
+                  wall_time(plan::eta_seconds(left, rate.steps_per_second, slots)).c_str(), slots,
                   slots == 1 ? "" : "s", running > 0 ? " (as now)" : " (one per core)");
     std::cout << line;
 }

@@ -10,6 +10,7 @@
 
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -78,11 +79,19 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
         for (const json& t : job.value("checkpoint_at", json::array()))
             req.checkpoint_at.push_back(t.get<double>());
         req.checkpoint_prefix = job.at("checkpoint_prefix");
+        // Steps and wall seconds of this attempt so far: `campaign status` takes its rate from
+        // the runs in flight (the rate of what runs now, not of the stages done before).
+        const auto started = std::chrono::steady_clock::now();
         req.on_checkpoint = [&](const std::string& path, std::int64_t step) {
+            const std::chrono::duration<double> elapsed =
+                std::chrono::steady_clock::now() - started;
             emit({{"event", "progress"},
                   {"job", job},
                   {"checkpoint", path},
-                  {"progress", static_cast<double>(step - first_step) / total}});
+                  {"progress", static_cast<double>(step - first_step) / total},
+                  {"steps", step - first_step},
+                  {"seconds", elapsed.count()},
+                  {"particles", r.sim.p.size()}});
         };
         const Provenance prov = current_provenance(r.scene, job.at("run"));
         const RunSummary s = execute_run(r.sim, r.scene, prov, req);

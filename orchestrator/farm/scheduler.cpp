@@ -257,9 +257,11 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         const std::string kind = e.value("kind", "");
         if (event == "progress") {
             if (e.contains("job") && e["job"].contains("run"))
-                store.set_progress(e["job"]["run"], e.value("progress", 0.0),
-                                   e.contains("checkpoint") ? layout.relative(e["checkpoint"])
-                                                            : "");
+                store.set_progress(
+                    e["job"]["run"],
+                    {e.value("progress", 0.0), e.value("seconds", 0.0),
+                     e.value("steps", std::int64_t{0}), e.value("particles", std::int64_t{0})},
+                    e.contains("checkpoint") ? layout.relative(e["checkpoint"]) : "");
             return;
         }
         in_flight.erase(key);

@@ -57,6 +57,29 @@ RemainingWork remaining_work(const campaign::Spec& spec, const std::vector<db::R
     return out;
 }
 
+MeasuredRate measured_rate(const std::vector<db::RunRow>& runs, bool in_flight,
+                           double min_seconds) {
+    MeasuredRate out;
+    for (const bool running : {true, false}) {
+        if (running && !in_flight) continue;
+        double steps = 0, seconds = 0;
+        std::int64_t particles = 0;
+        for (const auto& r : runs) {
+            if (r.state != (running ? "running" : "done") || r.seconds <= 0 || r.steps <= 0)
+                continue;
+            steps += static_cast<double>(r.steps);
+            seconds += r.seconds;
+            particles = std::max(particles, r.particles);
+        }
+        if (seconds <= 0 || particles <= 0 || (running && seconds < min_seconds)) continue;
+        out.steps_per_second = steps / seconds;
+        out.particles = particles;
+        out.from_running = running;
+        return out;
+    }
+    return out;
+}
+
 double eta_seconds(const RemainingWork& work, double rate, int slots) {
     if (rate <= 0) return NAN;
     return std::max(work.steps / (rate * std::max(1, slots)), work.longest_chain / rate);
