@@ -1,6 +1,7 @@
 // campaign: run, resume, inspect and query a study. Thin: parse arguments, call the library, map
 // errors to exit codes (0 ok, 1 run failed, 2 bad input).
 
+#include "app/skin_option.hpp"
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
 #include "core/stop.hpp"
@@ -72,9 +73,17 @@ bool folder_in_use(const plan::Layout& layout) {
     return busy;
 }
 
-int do_run(const std::string& file, std::string workdir, int jobs, int threads, int rank,
-           int ranks) {
+// How `run` and `resume` use this machine; none of it is part of the campaign.
+struct MachineOptions {
+    int jobs = 0, threads = 0;
+    double skin = 0;  // > 0: the pair list's skin of every stage (campaign::Spec::skin)
+};
+
+int do_run(const std::string& file, std::string workdir, MachineOptions m, int rank, int ranks) {
     campaign::Spec spec = campaign::read_spec(file);
+    spec.skin = m.skin;
+    int& jobs = m.jobs;
+    const int threads = m.threads;
     if (workdir.empty()) workdir = "runs/" + spec.name;
     plan::Layout layout{fs::absolute(workdir).string()};
     if (rank > 0) {  // MPI worker
@@ -296,24 +305,22 @@ int main(int argc, char** argv) {
     CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
     app.require_subcommand(1);
     std::string file, dir, format = "table", what = "friction-drops", sql;
-    int jobs = 0, threads = 0;
+    MachineOptions machine;
     double pressure = NAN;
     auto* run = app.add_subcommand("run", "run (or resume) the campaign of FILE");
     run->add_option("file", file, "campaign JSON")->required();
     run->add_option("--workdir", dir, "campaign folder (default runs/<name>)");
-    run->add_option("--jobs", jobs,
-                    "runs at once on this machine (default: cores / threads per run)")
-        ->check(CLI::PositiveNumber);
-    run->add_option("--threads-per-run", threads, "OpenMP threads per run (default cores / jobs)")
-        ->check(CLI::PositiveNumber);
     auto* resume = app.add_subcommand("resume", "continue the campaign in DIR");
     resume->add_option("dir", dir, "campaign folder")->required();
-    resume
-        ->add_option("--jobs", jobs,
-                     "runs at once on this machine (default: cores / threads per run)")
-        ->check(CLI::PositiveNumber);
-    resume->add_option("--threads-per-run", threads, "OpenMP threads per run")
-        ->check(CLI::PositiveNumber);
+    for (CLI::App* c : {run, resume}) {
+        c->add_option("--jobs", machine.jobs,
+                      "runs at once on this machine (default: cores / threads per run)")
+            ->check(CLI::PositiveNumber);
+        c->add_option("--threads-per-run", machine.threads,
+                      "OpenMP threads per run (default cores / jobs)")
+            ->check(CLI::PositiveNumber);
+        add_skin_option(c, machine.skin, "of every stage instead of the scene's");
+    }
     auto* status = app.add_subcommand("status", "progress of the campaign in DIR");
     status->add_option("dir", dir, "campaign folder")->required();
     auto* query = app.add_subcommand("query", "tables from the results database");
@@ -342,14 +349,14 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
         if (*run)
-            code = do_run(file, dir, jobs, threads, rank, ranks);
+            code = do_run(file, dir, machine, rank, ranks);
         else if (*resume) {
             if (!fs::is_directory(dir)) throw ConfigError(dir + ": no such campaign folder");
             if (!fs::exists(dir + "/campaign.json"))
                 throw ConfigError(dir + ": no campaign.json, so nothing to resume (a folder " +
                                   "whose setup failed: `campaign run FILE --workdir " + dir +
                                   "` sets it up again)");
-            code = do_run(dir + "/campaign.json", dir, jobs, threads, rank, ranks);
+            code = do_run(dir + "/campaign.json", dir, machine, rank, ranks);
         } else if (rank > 0)
             code = 0;
         else if (*status)

@@ -77,6 +77,9 @@ struct Spec {
     double twin_nudge = 1e-12;  // L0
     double extension = 0.1;     // t0 every perturbed run continues past the window W
     int threads_per_run = 0;    // 0: cores / jobs
+    // From `--skin`, not the campaign file: > 0 sets the pair list's skin of every stage. A speed
+    // setting (Simulation::set_skin), not part of the campaign's identity or hash.
+    double skin = 0;
     ClockAdvance clock;
     nlohmann::json canonical;  // the whole spec, canonical, for hashing
 };

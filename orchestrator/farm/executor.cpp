@@ -40,9 +40,15 @@ std::int64_t steps_until(const Simulation& sim, double t) {
     return std::max<std::int64_t>(0, std::llround(t / sim.dt) - sim.step);
 }
 
+// The command line's speed settings on a loaded or restored run.
+void apply_speed_settings(const campaign::Spec& spec, Simulation& sim) {
+    if (spec.skin > 0) sim.set_skin(spec.skin);
+}
+
 // The reference's state at the start of shear: the consolidated state with the shear patch.
 RestoredRun shear_start(const campaign::Spec& spec, const json& job) {
     RestoredRun r = read_run_file(job.at("start").get<std::string>());
+    apply_speed_settings(spec, r.sim);
     apply_drive_patch(r.sim, plan::shear_patch(spec, job.at("pressure")), "shear patch");
     r.sim.sample_every = spec.shear.sample_every;
     return r;
@@ -61,6 +67,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
         const json scene = plan::consolidation_scene(spec, job.at("pressure"));
         LoadedScene loaded = load_scene(scene, spec.file, spec.scene_folder);
         check_time_step(loaded.sim, loaded.dt_safety, spec.file);
+        apply_speed_settings(spec, loaded.sim);
         loaded.sim.prepare();
         req.steps = loaded.steps;
         req.settle = loaded.settle;
@@ -72,6 +79,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
     if (kind == "reference") {
         const std::string resume = job.value("resume", "");
         RestoredRun r = resume.empty() ? shear_start(spec, job) : read_run_file(resume);
+        apply_speed_settings(spec, r.sim);
         first_step = r.sim.step;
         req.steps = steps_until(r.sim, job.at("until"));
         total = std::max<std::int64_t>(1, req.steps);
@@ -111,6 +119,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
                 best = path, best_time = t;
         }
         RestoredRun r = best.empty() ? shear_start(spec, job) : read_run_file(best);
+        apply_speed_settings(spec, r.sim);
         req.steps = steps_until(r.sim, fork_time);
         const Provenance prov = current_provenance(r.scene, job.at("reference"));
         const RunSummary s = execute_run(r.sim, r.scene, prov, req);
@@ -119,6 +128,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
     }
     if (kind == "perturbed") {
         RestoredRun r = read_run_file(job.at("start").get<std::string>());
+        apply_speed_settings(spec, r.sim);
         const double t_prime = job.at("t_prime");
         const json patch =
             plan::vibration_patch(spec, job.at("amplitude"), t_prime, job.value("twin", 0));

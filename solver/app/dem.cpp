@@ -1,6 +1,7 @@
 // dem: one run of the solver. Thin: parse arguments, call the library, map errors to exit codes
 // (0 ok, 1 run failed, 2 bad input, 128 + signal when SIGINT or SIGTERM stopped it).
 
+#include "app/skin_option.hpp"
 #include "core/errors.hpp"
 #include "core/stop.hpp"
 #include "engine/runner.hpp"
@@ -25,6 +26,7 @@ struct RunOptions {
     std::string scene, restart, drive, out;
     std::int64_t steps = -1;
     double until = NAN, checkpoint_every = 0;
+    double skin = 0;  // > 0: overrides the scene's or the run file's
     int threads = 0;
     bool force = false;
     std::vector<double> checkpoint_at;
@@ -75,6 +77,7 @@ int run_command(const RunOptions& o) {
         throw ConfigError(origin + ": --until is before the current time " +
                           std::to_string(sim.time()));
     check_length(static_cast<double>(sim.p.size()), static_cast<double>(n), origin, o.force);
+    if (o.skin > 0) sim.set_skin(o.skin);
     if (o.restart.empty()) sim.prepare();  // the pair list: only once the run is known to be sane
     const StabilityEstimate est = sim.stability();
     std::cerr << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
     run->add_option("--until", o.until, "run until this absolute time (t0)")->excludes(o_steps);
     run->add_option("--threads", o.threads, "OpenMP threads (default: all cores)")
         ->check(CLI::PositiveNumber);
+    add_skin_option(run, o.skin, "instead of the scene's or the run file's");
     run->add_flag("--force", o.force,
                   "run even if dt exceeds the stable fraction, or the scene's estimated memory "
                   "or particle-steps exceed the guards (half the RAM; 1e13)");

@@ -200,6 +200,11 @@ void Simulation::rebuild_pairs() {
     pairs = std::move(fresh);
 }
 
+void Simulation::set_skin(double s) {
+    skin = s;
+    if (pairs.skin > 0 && pairs.skin != s) rebuild_pairs();
+}
+
 void Simulation::advance(std::int64_t steps,
                          const std::function<void(const Simulation&)>& progress) {
     // Samples are taken where forces and positions belong to the same instant: for symplectic

@@ -58,6 +58,11 @@ public:
     int set_index(const std::string& name) const;
     // Rebuilds the pair list now (keeping the contact history); normally automatic.
     void rebuild_pairs();
+    // Sets the pair list's skin, rebuilding a built list at once. The skin is a speed setting
+    // only: every touching pair is in the list at any skin, and a particle sums its touching
+    // pairs in one order, so a run gives the same bits at any skin (a smaller one lists fewer
+    // pairs that do not touch and rebuilds more often; test Skin.*).
+    void set_skin(double s);
 
 private:
     PairExclusions exclusions;  // bonded pairs, computed once in prepare()

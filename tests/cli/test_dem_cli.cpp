@@ -1,6 +1,7 @@
 // `dem run` and `dem inspect` as a user calls them: exit codes, one-line errors naming file, key
 // and expectation, the stability guard and the blow-up detector.
 
+#include "io/run_file.hpp"
 #include "support/command.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -122,6 +124,35 @@ TEST_F(DemCli, RestartContinuesTheRun) {
         run_command(dem + " run --restart " + a + " --out " + b + " --steps 50");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(run_command(dem + " inspect " + b).out.find("step 150"), std::string::npos);
+}
+
+// --skin replaces the scene's or the run file's skin; the run is the same bit for bit.
+TEST_F(DemCli, ASkinFromTheCommandLineChangesTheListNotTheRun) {
+    const std::string scene = scene_file(small_scene());
+    const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string(),
+                      c = (dir / "c.h5").string(), half = (dir / "half.h5").string();
+    ASSERT_EQ(run_command(dem + " run " + scene + " --out " + a + " --steps 400").exit_code, 0);
+    ASSERT_EQ(
+        run_command(dem + " run " + scene + " --out " + b + " --steps 400 --skin 0.005").exit_code,
+        0);
+    ASSERT_EQ(run_command(dem + " run " + scene + " --out " + half + " --steps 200").exit_code, 0);
+    const CommandResult r =
+        run_command(dem + " run --restart " + half + " --out " + c + " --steps 200 --skin 0.5");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const gouge::RestoredRun ra = gouge::read_run_file(a), rb = gouge::read_run_file(b),
+                             rc = gouge::read_run_file(c);
+    EXPECT_EQ(ra.sim.skin, 0.1);
+    EXPECT_EQ(rb.sim.skin, 0.005);
+    EXPECT_EQ(rc.sim.skin, 0.5);
+    for (const gouge::RestoredRun* o : {&rb, &rc}) {
+        EXPECT_EQ(o->sim.step, 400);
+        EXPECT_EQ(std::memcmp(ra.sim.p.x.data(), o->sim.p.x.data(), sizeof(double) * 3 * 18), 0);
+        EXPECT_EQ(std::memcmp(ra.sim.p.v.data(), o->sim.p.v.data(), sizeof(double) * 3 * 18), 0);
+    }
+    const CommandResult bad = run_command(dem + " run " + scene + " --out " + b + " --skin nan");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.out.find("--skin: expected a skin in [1e-6, 10] L0"), std::string::npos)
+        << bad.out;
 }
 
 // SIGINT or SIGTERM: the run stops between steps within a second, writes nothing under the final

@@ -96,6 +96,22 @@ protected:
 fs::path* Campaign::root = nullptr;
 json* Campaign::baseline = nullptr;
 
+// --skin is a speed setting of the machine, not part of the study: the same folder identity
+// and the same table bit for bit; a skin out of range is refused before anything runs.
+TEST_F(Campaign, AnotherSkinGivesTheSameTableAndABadOneIsRefused) {
+    const fs::path dir = *root / "skin";
+    fs::remove_all(dir);
+    const CommandResult r = run_command(bin + " run " + smoke + " --workdir " + dir.string() +
+                                        " --threads-per-run 1 --skin 0.02");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(drops(dir), *baseline);
+    for (const std::string bad : {"0", "-1", "nan", "11"}) {
+        const CommandResult b = run_command(bin + " resume " + dir.string() + " --skin " + bad);
+        EXPECT_EQ(b.exit_code, 2) << bad << ": " << b.out;
+        EXPECT_NE(b.out.find("--skin"), std::string::npos) << b.out;
+    }
+}
+
 TEST_F(Campaign, RecordsEveryVibrationTimeAndAmplitudeWithAnExactZeroControl) {
     const json& rows = *baseline;
     ASSERT_EQ(rows.size(), 8u);  // 2 vibration times x (control + 2 amplitudes + 1 twin)

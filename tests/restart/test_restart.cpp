@@ -82,6 +82,55 @@ INSTANTIATE_TEST_SUITE_P(IntegratorsAndThreads, Restart,
                                            Case{Integrator::velocity_verlet, 1, 2},
                                            Case{Integrator::velocity_verlet, 2, 2}));
 
+// The skin is a speed setting: the list holds more or fewer pairs that do not touch and is
+// rebuilt more or less often, but every touching pair is in it and each particle sums its
+// touching pairs in one order, so the run is the same bit for bit, also when the skin changes
+// at a restart and on two threads (whose shares of the list then differ).
+TEST(Skin, AnySkinGivesTheSameBitsAndOnlyTheListChanges) {
+    const int n = 1200;
+    for (const int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        Simulation base = sheared_packing();
+        base.prepare();
+        base.advance(n);
+        EXPECT_GT(base.series.column("sticking").back(), 20);  // history is in play
+        for (const double skin : {0.02, 0.35}) {
+            Simulation other = sheared_packing();
+            other.set_skin(skin);
+            other.prepare();
+            other.advance(n);
+            EXPECT_TRUE(bitwise_equal(base.p.x, other.p.x)) << skin << " on " << threads;
+            EXPECT_TRUE(bitwise_equal(base.p.v, other.p.v)) << skin;
+            EXPECT_TRUE(bitwise_equal(base.p.w, other.p.w)) << skin;
+            EXPECT_TRUE(bitwise_equal(base.p.f, other.p.f)) << skin;
+            for (size_t c = 0; c < base.series.columns.size(); ++c)
+                EXPECT_EQ(std::memcmp(base.series.columns[c].data(), other.series.columns[c].data(),
+                                      sizeof(double) * base.series.rows()),
+                          0)
+                    << base.series.names[c] << " at skin " << skin;
+            // ... while the list is another one.
+            EXPECT_NE(other.pairs.pair_count(), base.pairs.pair_count()) << skin;
+            EXPECT_NE(other.pairs.builds, base.pairs.builds) << skin;
+        }
+        // Changed at a restart: the list is rebuilt at once with the new skin.
+        Simulation first = sheared_packing();
+        first.prepare();
+        first.advance(n / 2);
+        const std::string path = temp_file("skin.h5");
+        write_run_file(path, first, nlohmann::json{{"test", "skin"}}, current_provenance({}));
+        RestoredRun restored = read_run_file(path);
+        const Index listed = restored.sim.pairs.pair_count();
+        restored.sim.set_skin(0.02);
+        EXPECT_LT(restored.sim.pairs.pair_count(), listed);
+        EXPECT_EQ(restored.sim.pairs.skin, 0.02);
+        restored.sim.advance(n / 2);
+        EXPECT_TRUE(bitwise_equal(base.p.x, restored.sim.p.x)) << threads;
+        EXPECT_TRUE(bitwise_equal(base.p.v, restored.sim.p.v));
+        EXPECT_TRUE(bitwise_equal(base.p.w, restored.sim.p.w));
+    }
+    omp_set_num_threads(omp_get_num_procs());
+}
+
 // The parent of a fork: a sheared packing checkpointed to `path` after 300 steps, then advanced
 // `after` more.
 Simulation parent_of_fork(const std::string& path, int after) {
