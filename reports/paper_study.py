@@ -61,13 +61,77 @@ def busy_seconds(runs):
     return total
 
 
+def log_seconds(path):
+    """Wall seconds of the campaign processes that wrote a campaign log (`campaign run ... >>
+    LOG 2>&1`, resumed any number of times): per invocation (from its "[info] campaign NAME in"
+    line) the elapsed seconds of its last "[progress]" line, summed; and the invocations. A
+    study resumed across sessions has only its last attempts in the database, the log has all."""
+    total, invocations, last = 0.0, 0, 0.0
+    try:
+        lines = open(path, encoding="utf-8", errors="replace").read().splitlines()
+    except OSError as e:
+        raise BadInput("%s: cannot read the campaign log (%s)" % (path, e.strerror))
+    for line in lines:
+        if line.startswith("[info] campaign ") and " in " in line:
+            total += last
+            invocations += 1
+            last = 0.0
+        elif line.startswith("[progress] ") and line.endswith(" s"):
+            try:
+                last = float(line.rsplit(",", 1)[1].split()[0])
+            except (IndexError, ValueError):
+                pass
+    return total + last, invocations
+
+
+def _spec(c):
+    for camp in c.campaigns:
+        try:
+            return json.loads(camp["spec_json"])
+        except (ValueError, TypeError):
+            pass
+    return {}
+
+
+def _run_steps(c, r, runs):
+    """Solver steps a finished run took in all: a reference resumed from a checkpoint records
+    only its last attempt's steps, so its span from the end of its consolidation counts."""
+    if r["kind"] == "reference":
+        dt = _dt(c, r)
+        start = _end_time(c, runs.get(r.get("parent")))
+        end = _end_time(c, r)
+        if finite(dt) and finite(start) and finite(end) and end > start:
+            return round((end - start) / dt)
+    return r["steps"]
+
+
+def _catch_up_particle_steps(c, runs):
+    """The fork jobs: each runs its reference from the latest checkpoint at or before the fork
+    time (checkpoints every `fork_checkpoint_every`, else `checkpoint_every`, from the start of
+    shear) to the fork time."""
+    shear = _spec(c).get("shear", {})
+    spacing = shear.get("fork_checkpoint_every") or shear.get("checkpoint_every") or 0
+    total = 0.0
+    for fp in c.fork_points:
+        ref = runs.get(fp.get("reference_id"))
+        if ref is None or not spacing or not finite(ref.get("particles")):
+            continue
+        dt = _dt(c, ref)
+        t_shear = _end_time(c, runs.get(ref.get("parent")))
+        if finite(dt) and finite(t_shear) and finite(fp.get("fork_time")):
+            total += math.fmod(fp["fork_time"] - t_shear, spacing) / dt * ref["particles"]
+    return total
+
+
 def cost(c):
-    """Particle-steps run, and what re-running every perturbed run from the start of its
-    reference's shear would have cost instead (the saving of forking from checkpoints)."""
+    """Particle-steps run (every finished run in all its attempts' steps, and the fork jobs'
+    catch-up), and what re-running every perturbed run from the start of its reference's shear
+    would have cost instead (the saving of forking from checkpoints)."""
     runs = {r["id"]: r for r in c.runs}
     done = [r for r in c.runs if r["state"] == "done" and finite(r.get("steps"))
             and finite(r.get("particles"))]
-    run = sum(r["steps"] * r["particles"] for r in done)
+    run = sum(_run_steps(c, r, runs) * r["particles"] for r in done) + \
+        _catch_up_particle_steps(c, runs)
     perturbed = [r for r in done if r["kind"] == "perturbed"]
     forked = sum(r["steps"] * r["particles"] for r in perturbed)
     from_start = 0.0
@@ -332,7 +396,10 @@ def page(summary, study, items):
         "| | |", "| --- | --- |",
         "| runs | %d (%s) |" % (summary["runs"], ", ".join(
             "%s %d" % (k, sum(v.values())) for k, v in sorted(summary["run_counts"].items()))),
-        "| wall time with a run in progress | %.2f h |" % h,
+        ("| wall time of the campaign processes (the campaign log, %d invocations) | %.2f h |"
+         % (study["log_invocations"], study["log_hours"]) if finite(study.get("log_hours"))
+         else "| wall time of the campaign processes | — (no `--log`) |"),
+        "| wall time with a run in progress (last attempts only) | %.2f h |" % h,
         "| solver seconds (sum over runs) | %.0f |" % summary["solver_seconds"],
         "| particle-steps | %.3g |" % study["particle_steps"],
         "| perturbed runs, forked from checkpoints | %.3g particle-steps |"
@@ -354,12 +421,15 @@ def page(summary, study, items):
     return "\n".join(lines)
 
 
-def publish(folder, outdir):
+def publish(folder, outdir, log=None):
+    logged = log_seconds(log) if log else None  # a bad path fails before any output
     summary, unexpected = make_report.build(folder, outdir)
     c = Campaign(folder)
     events = c.events()
     study = cost(c)
     study["hours"] = busy_seconds(c.runs) / 3600.0
+    study["log_hours"] = logged[0] / 3600.0 if logged else float("nan")
+    study["log_invocations"] = logged[1] if logged else 0
     items = statements(summary, events)
     summary["study"] = dict(study, statements=items)
     out = make_report.Output(outdir)
@@ -375,9 +445,11 @@ def main(argv=None):
                                  "figures, summary.json, drops.csv and the statements page.")
     ap.add_argument("dir", help="campaign folder holding campaign.db")
     ap.add_argument("--out", required=True, help="output folder, e.g. docs/paper-study")
+    ap.add_argument("--log", help="the campaign's log (stderr of every `campaign run/resume`): "
+                    "the wall time of all its attempts, not only the last ones the database has")
     a = ap.parse_args(argv)
     try:
-        summary, unexpected = publish(a.dir, a.out)
+        summary, unexpected = publish(a.dir, a.out, a.log)
     except BadInput as e:
         sys.stderr.write("paper_study.py: %s\n" % e)
         return 2

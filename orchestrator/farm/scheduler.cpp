@@ -387,9 +387,14 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         else
             ++out.blocked;
         if (r.state != "done") continue;
-        out.particle_steps += static_cast<double>(r.steps) * r.particles;
+        double steps = static_cast<double>(r.steps);  // the last attempt's
+        if (r.kind == "reference" && r.parent) {      // resumed: its whole shear
+            const double span = store.time_end(r.id) - store.time_end(*r.parent);
+            if (span > 0) steps = std::round(span / dt);
+        }
+        out.particle_steps += steps * r.particles;
         if (r.kind != "perturbed")  // the naive campaign needs these too
-            out.naive_particle_steps += static_cast<double>(r.steps) * r.particles;
+            out.naive_particle_steps += steps * r.particles;
         if (r.kind == "perturbed" && r.t_prime) {
             // naive: shear from the consolidated state to the end of the window
             const PressureState* ps = nullptr;

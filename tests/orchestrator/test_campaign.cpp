@@ -78,23 +78,35 @@ protected:
         ::close(lock);
         ASSERT_EQ(r.exit_code, 0) << r.out;
         baseline = new json(drops(*root / "reference"));
+        baseline_cost = new std::string(cost_line(r.out));
+    }
+    // The "[info] cost: ..." line a campaign ends with.
+    static std::string cost_line(const std::string& out) {
+        const size_t at = out.find("[info] cost: ");
+        return at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
     }
     static void TearDownTestSuite() {
         delete root;
         delete baseline;
+        delete baseline_cost;
     }
-    // `campaign resume DIR` finishes the study with the table of the undisturbed run.
+    // `campaign resume DIR` finishes the study with the table of the undisturbed run, and counts
+    // its cost as the undisturbed run's (a reference resumed from a checkpoint: its whole shear).
     static void resume_gives_the_baseline(const fs::path& dir) {
         const CommandResult r =
             run_command(bin + " resume " + dir.string() + " --threads-per-run 1");
         ASSERT_EQ(r.exit_code, 0) << r.out;
         EXPECT_EQ(drops(dir), *baseline);
+        EXPECT_FALSE(baseline_cost->empty());
+        EXPECT_EQ(cost_line(r.out), *baseline_cost);
     }
     static fs::path* root;
     static json* baseline;
+    static std::string* baseline_cost;
 };
 fs::path* Campaign::root = nullptr;
 json* Campaign::baseline = nullptr;
+std::string* Campaign::baseline_cost = nullptr;
 
 // --skin is a speed setting of the machine, not part of the study: the same folder identity
 // and the same table bit for bit; a skin out of range is refused before anything runs.
@@ -226,7 +238,7 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
     if (st.out.find("perturbed: done=8") == std::string::npos) {  // killed before the end
         EXPECT_NE(st.out.find("not running: `campaign resume"), std::string::npos) << st.out;
         const bool measured = st.out.find("consolidate: done=1") != std::string::npos;
-        EXPECT_NE(st.out.find(measured ? "(one per core)" : "once the first run is done"),
+        EXPECT_NE(st.out.find(measured ? "(one per core)" : "once a run has made its first"),
                   std::string::npos)
             << st.out;
     }

@@ -85,6 +85,7 @@ class Published(unittest.TestCase):
         for topic in self.items:
             self.assertIn("| %s |" % topic, page)
         self.assertIn("wall time with a run in progress", page)
+        self.assertIn("no `--log`", page)
         self.assertIn("![Fig. 6](fig6_drop_vs_amplitude.png)", page)
 
     def test_missing_folder_exit_2(self):
@@ -100,6 +101,45 @@ class Pieces(unittest.TestCase):
                 {"started": 6.0, "finished": 8.0}, {"started": 30.0, "finished": 40.0},
                 {"started": 50.0, "finished": None}]
         self.assertEqual(paper_study.busy_seconds(runs), 30.0)
+
+    def test_log_seconds_sums_the_last_progress_of_every_invocation(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+            f.write("[info] campaign paper in /x (2 local job(s) x 1 thread(s))\n"
+                    "[progress] 0/3 runs done, 2 running, 0 failed, 10 s\n"
+                    "[progress] 1/3 runs done, 2 running, 0 failed, 120 s\n"
+                    "[info] campaign paper in /x (2 local job(s) x 1 thread(s))\n"
+                    "[info] start abc\n"
+                    "[progress] 1/3 runs done, 2 running, 0 failed, 30 s\n"
+                    "[info] stopped by SIGTERM: ...\n"
+                    "[info] campaign paper in /x (2 local job(s) x 1 thread(s))\n"
+                    "[progress] 3/3 runs done, 0 running, 0 failed, 7 s\n")
+        try:
+            self.assertEqual(paper_study.log_seconds(f.name), (157.0, 3))
+        finally:
+            os.unlink(f.name)
+        with self.assertRaises(paper_study.BadInput):
+            paper_study.log_seconds("/nonexistent/campaign.log")
+
+    def test_a_resumed_reference_counts_its_whole_shear_and_forks_their_catch_up(self):
+        import numpy as np
+
+        class Fake:
+            campaigns = [{"spec_json": json.dumps({"shear": {"checkpoint_every": 5.0,
+                                                             "fork_checkpoint_every": 0.5}})}]
+            runs = [{"id": "c", "kind": "consolidate", "state": "done", "steps": 100,
+                     "particles": 10, "parent": None},
+                    {"id": "r", "kind": "reference", "state": "done", "steps": 7,  # last attempt
+                     "particles": 10, "parent": "c"}]
+            fork_points = [{"reference_id": "r", "fork_time": 3.75},
+                           {"reference_id": "r", "fork_time": 5.0}]
+
+            def series(self, run):
+                t0, t1 = {"c": (0.0, 2.0), "r": (2.0, 12.0)}[run["id"]]
+                return {"time": np.array([t0, t1]), "step": np.array([t0, t1]) / 0.01}
+
+        study = paper_study.cost(Fake())
+        # 100 consolidation steps + 1000 shear steps (not 7) + catch-up 0.25 / 0.01 = 25 and 0
+        self.assertAlmostEqual(study["particle_steps"], (100 + 1000 + 25) * 10)
 
     def test_rank_correlation(self):
         self.assertAlmostEqual(paper_study.rank_correlation([1, 2, 3, 4], [1, 5, 7, 9]), 1.0)
