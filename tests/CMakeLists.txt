@@ -62,4 +62,8 @@ if(GOUGE_PYTHON)
     add_test(NAME paper_study
              COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_paper_study.py)
     set_tests_properties(paper_study PROPERTIES LABELS reports TIMEOUT 300)
+    add_test(NAME regime_choices
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_choices.py
+                     $<TARGET_FILE:dem>)
+    set_tests_properties(regime_choices PROPERTIES LABELS reports TIMEOUT 600)
 endif()

@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Tests of scripts/regimes/choices.py (the table of choices of docs/regimes.md) at smoke scale:
+two choices, both pressures, real `dem` runs of a few seconds.
+
+Run: python3 tests/reports/test_choices.py [DEM]   (DEM defaults to build/bin/dem)
+Prints "N passed, M failed" as its last line and exits non-zero on any failure.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "scripts", "regimes"))
+import choices  # noqa: E402
+
+SCRIPT = os.path.join(ROOT, "scripts", "regimes", "choices.py")
+DEM = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "bin", "dem")
+
+
+def table(out, *extra):
+    return subprocess.run([sys.executable, SCRIPT, "--scale", "smoke", "--out", out, "--dem", DEM,
+                           "--jobs", "2", "--only", "baseline", "no_preshear"] + list(extra),
+                          capture_output=True, text=True, timeout=600)
+
+
+class SmokeTable(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="gouge-choices-test-")
+        cls.out = os.path.join(cls.tmp, "t")
+        cls.proc = table(cls.out)
+        path = os.path.join(cls.out, "choices.json")
+        cls.doc = {}
+        if os.path.exists(path):
+            with open(path) as f:
+                cls.doc = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_every_choice_and_pressure_is_measured_and_scored(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertEqual([c["name"] for c in self.doc["choices"]], ["baseline", "no_preshear"])
+        for c in self.doc["choices"]:
+            self.assertEqual(sorted(c["pressures"]), ["4", "40"])
+            for p in c["pressures"].values():
+                self.assertLessEqual(p["mu_p5"], p["mu_mean"])
+                self.assertLessEqual(p["mu_mean"], p["mu_p95"])
+                self.assertGreater(p["mu_err"], 0)
+            self.assertIn("mu_40", c["score"])
+            self.assertTrue(os.path.isfile(os.path.join(self.out, c["name"] + ".png")))
+        self.assertIn("| baseline |", self.proc.stdout)
+
+    def test_the_consolidation_is_shared_and_only_40_mpa_is_pre_sheared(self):
+        files = os.listdir(self.out)
+        self.assertEqual(len([f for f in files if f.startswith("consolidated_")
+                              and f.endswith(".h5")]), 2)
+        self.assertIn("baseline_40MPa_preshear.h5", files)
+        self.assertNotIn("no_preshear_40MPa_preshear.h5", files)
+        self.assertNotIn("baseline_4MPa_preshear.h5", files)
+
+    def test_a_second_run_reuses_every_stage(self):
+        stamps = {f: os.path.getmtime(os.path.join(self.out, f))
+                  for f in os.listdir(self.out) if f.endswith(".h5")}
+        again = table(self.out)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        for f, t in stamps.items():
+            self.assertEqual(os.path.getmtime(os.path.join(self.out, f)), t, f)
+
+    def test_bad_input_is_exit_2_with_one_line(self):
+        for extra in (["--only", "nonesuch"], ["--consolidated", "40=/nonexistent.h5"],
+                      ["--dem", "/nonexistent/dem"]):
+            p = table(os.path.join(self.tmp, "bad"), *extra)
+            self.assertEqual(p.returncode, 2, (extra, p.stderr))
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+
+
+class Pieces(unittest.TestCase):
+    def test_merge_replaces_materials_by_pair_and_merges_objects(self):
+        base = {"damping": 0, "run": {"dt": 1, "skin": 0.1},
+                "materials": [{"between": ["gouge", "gouge"], "mu_static": 0.4},
+                              {"between": ["gouge", "hcp"], "mu_static": 0.7}]}
+        out = choices.merge(base, {"run": {"skin": 0.03}, "damping": 0.1,
+                                   "materials": [{"between": ["gouge", "gouge"],
+                                                  "mu_static": 0.2}]})
+        self.assertEqual(out["run"], {"dt": 1, "skin": 0.03})
+        self.assertEqual(out["damping"], 0.1)
+        self.assertEqual([m["mu_static"] for m in out["materials"]], [0.2, 0.7])
+        self.assertEqual(base["materials"][0]["mu_static"], 0.4)  # the base is left alone
+
+    def test_score_against_the_paper(self):
+        row = {"mu_mean": 0.2, "mu_p5": 0.15, "mu_p95": 0.28, "slip_count": 12,
+               "slip_recurrence_median": 1.2, "k_jump_median": 300.0}
+        calm = dict(row, mu_mean=0.25, mu_p5=0.22, mu_p95=0.29, slip_count=3,
+                    k_jump_median=10.0)
+        s = choices.Table.score({40: row, 4: calm})
+        self.assertTrue(all(s[k] for k in ("mu_40", "mu_4", "stick_slip_40",
+                                           "k_jumps_100x_40", "k_jumps_smaller_4")))
+        self.assertEqual(s["distance"], 0.0)
+        high = choices.Table.score({40: dict(row, mu_mean=0.45, mu_p5=0.42, mu_p95=0.47)})
+        self.assertFalse(high["mu_40"])
+        self.assertAlmostEqual(high["distance"], 0.15)
+
+
+if __name__ == "__main__":
+    result = unittest.main(exit=False, verbosity=2).result
+    failed = len(result.failures) + len(result.errors)
+    print("%d passed, %d failed" % (result.testsRun - failed, failed))
+    sys.exit(1 if failed else 0)
