@@ -289,12 +289,13 @@ void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, co
             f[3 * i + a] += evaluate(w, x[3 * i + a], radius[i], wall_scale);
         }
     }
+    // Damping: viscous drag, then local damping, on free particles (spin on rotating ones).
+    const double* __restrict v = p.v.data();
+    const double* __restrict om = p.w.data();
+    const double* __restrict inv_mass = p.inv_mass.data();
+    const double* __restrict inv_inertia = p.inv_inertia.data();
     if (ff.damping > 0.0) {
-        const double* __restrict v = p.v.data();
-        const double* __restrict om = p.w.data();
         const double* __restrict mass = p.mass.data();
-        const double* __restrict inv_mass = p.inv_mass.data();
-        const double* __restrict inv_inertia = p.inv_inertia.data();
         const double nu = ff.damping;
 #pragma omp simd
         for (Index i = lo; i < hi; ++i) {
@@ -304,6 +305,21 @@ void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, co
             for (int c = 0; c < 3; ++c) {
                 f[3 * i + c] = moves ? f[3 * i + c] - drag * v[3 * i + c] : f[3 * i + c];
                 t[3 * i + c] = spins ? t[3 * i + c] - spin_drag * om[3 * i + c] : t[3 * i + c];
+            }
+        }
+    }
+    if (ff.local_damping > 0.0) {
+        const double alpha = ff.local_damping;
+#pragma omp simd
+        for (Index i = lo; i < hi; ++i) {
+            const bool moves = inv_mass[i] > 0.0, spins = moves && inv_inertia[i] > 0.0;
+            for (int c = 0; c < 3; ++c) {
+                const double vc = v[3 * i + c], wc = om[3 * i + c];
+                const double sv = static_cast<double>((vc > 0.0) - (vc < 0.0));
+                const double sw = static_cast<double>((wc > 0.0) - (wc < 0.0));
+                const double fc = f[3 * i + c], tc = t[3 * i + c];
+                f[3 * i + c] = moves ? fc - alpha * std::abs(fc) * sv : fc;
+                t[3 * i + c] = spins ? tc - alpha * std::abs(tc) * sw : tc;
             }
         }
     }

@@ -39,6 +39,9 @@ struct ForceField {
     std::vector<ElasticWall> walls;
     StiffnessScaling scaling = StiffnessScaling::none;
     double damping = 0.0;  // viscous drag coefficient nu: F = -nu m v, M = -nu I w
+    // Cundall's local damping alpha: each component of F (M) loses alpha |F_c| against the
+    // sign of v_c (w_c), nothing at rest; after the viscous drag.
+    double local_damping = 0.0;
 
     void set_material(Kind a, Kind b, const HookeCundallStrack& law, const std::string& name);
     // Largest stiffness a particle of this kind can feel from one contact (for the stable dt).

@@ -112,14 +112,16 @@ Nudge read_nudge(JsonReader& r, const Simulation& sim, const json& patch) {
 
 void apply_drive_patch(Simulation& sim, const json& patch, const std::string& origin) {
     JsonReader r(origin);
-    if (!r.object(
-            patch, "",
-            {"boundary_sets", "dense_windows", "damping", "materials", "nudge", "description"}))
+    if (!r.object(patch, "",
+                  {"boundary_sets", "dense_windows", "damping", "local_damping", "materials",
+                   "nudge", "description"}))
         r.finish();
     const Nudge nudge = read_nudge(r, sim, patch);
     ForceField ff = sim.ff;
     if (patch.contains("materials")) read_materials(r, patch.at("materials"), "/materials", ff);
     const double damping = r.number(patch, "", "damping", sim.ff.damping, non_negative("1/t0"));
+    const double local_damping =
+        r.number(patch, "", "local_damping", sim.ff.local_damping, in_range(0.0, 0.99));
     const json sets = patch.value("boundary_sets", json::array());
     if (!sets.is_array()) r.error("/boundary_sets", sets, "must be an array");
     std::vector<std::pair<int, BoundarySet>> replaced;
@@ -161,6 +163,7 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
     if (nudge.particle >= 0) sim.p.x.col(nudge.particle) += nudge.dx;
     sim.ff = ff;
     sim.ff.damping = damping;
+    sim.ff.local_damping = local_damping;
 }
 
 std::vector<std::pair<double, double>> read_windows(JsonReader& r, const json& dw,

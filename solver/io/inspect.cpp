@@ -22,7 +22,7 @@ void describe_file(const std::string& path, std::ostream& out) {
             if (d.norm() < s.p.radius[i] + s.p.radius[j]) ++touching;
         }
     }
-    out << path << ": gouge run file, format version " << run_file_format_version
+    out << path << ": gouge run file, format version " << run.format_version
         << " (checksums verified)\n";
     out << "  time " << std::setprecision(10) << s.time() << " t0, step " << s.step << ", dt "
         << s.dt << ", integrator " << integrator_name(s.integrator) << "\n";

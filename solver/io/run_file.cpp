@@ -163,6 +163,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
         h5::write(f, "/forcefield/walls", walls.data(), ff.walls.size(), 4);
         scalar(f, "/forcefield/scaling", ff.scaling == StiffnessScaling::radius ? 1 : 0);
         scalar(f, "/forcefield/damping", ff.damping);
+        scalar(f, "/forcefield/local_damping", ff.local_damping);
 
         const Bonds& b = sim.bonds;
         h5::make_group(f, "/bonds");
@@ -233,18 +234,21 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
 }
 
 namespace {
-void check_header(const h5::File& f, const std::string& path) {
+// The file's format version, once it is known to be one this gouge reads, whole.
+std::int64_t check_header(const h5::File& f, const std::string& path) {
     if (!h5::has_attr(f, "/", "format") || h5::attr_string(f, "/", "format") != "gouge-run")
         throw CorruptFileError(path + ": not a gouge run file or checkpoint (no format tag)");
     const std::int64_t version = h5::attr_int64(f, "/", "format_version");
-    if (version != run_file_format_version)
+    if (version < oldest_readable_run_file_version || version > run_file_format_version)
         throw CorruptFileError(
             path + ": file format version " + std::to_string(version) +
-            " is not supported (this gouge reads version " +
+            " is not supported (this gouge reads versions " +
+            std::to_string(oldest_readable_run_file_version) + " to " +
             std::to_string(run_file_format_version) +
             (version > run_file_format_version ? "; written by a newer gouge)" : ")"));
     if (!h5::has_attr(f, "/", "complete"))
         throw CorruptFileError(path + ": the file was not completely written");
+    return version;
 }
 }  // namespace
 
@@ -272,9 +276,10 @@ Series read_series(const std::string& path, double* time) {
 RestoredRun read_run_file(const std::string& path) {
     std::unique_lock<std::mutex> lock(hdf5_mutex());
     h5::File f = h5::File::open_read(path);
-    check_header(f, path);
+    const std::int64_t version = check_header(f, path);
 
     RestoredRun out;
+    out.format_version = version;
     out.provenance = {h5::attr_string(f, "/", "gouge_version"), h5::attr_string(f, "/", "git_hash"),
                       h5::attr_string(f, "/", "scene_hash"), h5::attr_string(f, "/", "run_id")};
     try {
@@ -362,6 +367,8 @@ RestoredRun read_run_file(const std::string& path) {
     ff.scaling =
         scalar(f, "/forcefield/scaling") != 0 ? StiffnessScaling::radius : StiffnessScaling::none;
     ff.damping = scalar(f, "/forcefield/damping");
+    // Version 2 added local damping; a version-1 file had none.
+    ff.local_damping = version >= 2 ? scalar(f, "/forcefield/local_damping") : 0.0;
 
     const auto bi = h5::read_int64(f, "/bonds/i"), bj = h5::read_int64(f, "/bonds/j");
     const auto r0 = h5::read_double(f, "/bonds/r0"), shift = h5::read_double(f, "/bonds/shift_x");

@@ -16,7 +16,9 @@
 
 namespace gouge {
 
-inline constexpr std::int64_t run_file_format_version = 1;
+// Version 2 (2026-12-16): /forcefield/local_damping. Version-1 files are read (no local damping).
+inline constexpr std::int64_t run_file_format_version = 2;
+inline constexpr std::int64_t oldest_readable_run_file_version = 1;
 
 struct Provenance {
     std::string gouge_version;
@@ -37,6 +39,7 @@ struct RestoredRun {
     Simulation sim;
     nlohmann::json scene;
     Provenance provenance;
+    std::int64_t format_version = 0;  // of the file read
 };
 
 // Throws CorruptFileError (a missing/truncated/corrupt file, an unknown version) naming the file.

@@ -141,15 +141,19 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     out.scene = doc;
     Simulation& sim = out.sim;
     if (!r.object(doc, "",
-                  {"particles", "density", "box", "walls", "stiffness_scaling", "materials",
-                   "bonds", "damping", "boundary_sets", "observe", "run", "description"}))
+                  {"particles", "density", "mass", "box", "walls", "stiffness_scaling", "materials",
+                   "bonds", "damping", "local_damping", "boundary_sets", "observe", "run",
+                   "description"}))
         r.finish();
 
     read_particles(r, doc, folder, options, sim.p);
     r.finish();  // nothing below makes sense without particles
     Particles& p = sim.p;
     const double density = r.number(doc, "", "density", 1.0, positive("M0/L0^3"));
-    set_mass_from_density(p, density);
+    if (r.string(doc, "", "mass", "density", {"density", "r3"}) == "r3")
+        set_mass_r_cubed(p, density);
+    else
+        set_mass_from_density(p, density);
 
     // Box and walls.
     const json box = doc.value("box", json::object());
@@ -183,6 +187,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
                          ? StiffnessScaling::radius
                          : StiffnessScaling::none;
     sim.ff.damping = r.number(doc, "", "damping", 0.0, non_negative("1/t0"));
+    sim.ff.local_damping = r.number(doc, "", "local_damping", 0.0, in_range(0.0, 0.99));
 
     // Materials: every pair of kinds present in the scene needs one.
     std::set<int> kinds;

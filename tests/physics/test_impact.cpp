@@ -108,8 +108,8 @@ INSTANTIATE_TEST_SUITE_P(PaperFrictions, ObliqueSliding,
                          ::testing::Values(std::make_tuple(Kind::gouge, paper::mu_gouge),
                                            std::make_tuple(Kind::hcp, paper::mu_block)));
 
-TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
-    const double r = 1.0;
+// Two block spheres of radius r on a bond of rest length 2r, stretched by 1e-3, at rest.
+Simulation bonded_pair(double r) {
     Simulation s = make_sim(
         spheres({{1, Vec3(0, 0, 0), r, Vec3::Zero(), Vec3::Zero(), {Kind::hcp, Block::substrate}},
                  {2,
@@ -122,6 +122,12 @@ TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
     s.bonds.law.kr = paper::k_bond;
     s.bonds.add(0, 1, 2 * r, 0.0);
     s.bonds.index(2);
+    return s;
+}
+
+TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
+    const double r = 1.0;
+    Simulation s = bonded_pair(r);
     s.prepare();
     const double m_star = s.p.mass[0] / 2;
     const double expected = 2 * std::numbers::pi * std::sqrt(m_star / paper::k_bond);
@@ -138,6 +144,29 @@ TEST(BondedPair, OscillatesWithPeriodTwoPiSqrtMstarOverKr) {
     const double period = (crossings.back() - crossings.front()) / 5;
     EXPECT_NEAR(period / expected, 1.0, 0.001);
     EXPECT_DOUBLE_EQ(s.p.w.col(0).norm() + s.p.w.col(1).norm(), 0.0);  // blocks never rotate
+}
+
+// Cundall's local damping on a bonded pair: a half swing toward the rest length gains
+// (1 - alpha) of the spring's energy, the half swing out pays (1 + alpha), so each extreme of the
+// stretch is sqrt((1 - alpha) / (1 + alpha)) of the one before.
+TEST(BondedPair, LocalDampingShrinksEachSwingBySqrtOfOneMinusOverOnePlusAlpha) {
+    const double r = 1.0, alpha = 0.2;
+    Simulation s = bonded_pair(r);
+    s.ff.local_damping = alpha;
+    s.prepare();
+    std::vector<double> extremes;  // |stretch| at each turning point
+    double prev = gap(s, 0, 1), before = prev;
+    while (extremes.size() < 6 && s.step < 2000000) {
+        s.advance(1);
+        const double g = gap(s, 0, 1);
+        if ((prev - before) * (g - prev) < 0) extremes.push_back(std::abs(prev));
+        before = prev;
+        prev = g;
+    }
+    ASSERT_EQ(extremes.size(), 6u);
+    const double expected = std::sqrt((1 - alpha) / (1 + alpha));
+    for (size_t k = 1; k < extremes.size(); ++k)
+        EXPECT_NEAR(extremes[k] / extremes[k - 1], expected, 2e-3) << "swing " << k;
 }
 
 class PressedOnWall : public ::testing::TestWithParam<StiffnessScaling> {};

@@ -100,6 +100,31 @@ TEST_F(CorruptFile, NewerVersionIsRefused) {
     EXPECT_NE(message(p).find("written by a newer gouge"), std::string::npos) << message(p);
 }
 
+// Version 2 added /forcefield/local_damping: it round-trips, and a version-1 file (without it)
+// is still read, with no local damping.
+TEST_F(CorruptFile, AVersionOneFileIsReadWithoutLocalDamping) {
+    Simulation s = sheared_packing(8, 4);
+    s.ff.local_damping = 0.3;
+    s.prepare();
+    const std::string p = (dir / "v2.h5").string();
+    write_run_file(p, s, nlohmann::json::object(), current_provenance({}));
+    const RestoredRun v2 = read_run_file(p);
+    EXPECT_EQ(v2.format_version, run_file_format_version);
+    EXPECT_EQ(v2.sim.ff.local_damping, 0.3);
+
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "/forcefield/local_damping", H5P_DEFAULT);
+    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    const std::int64_t v = 1;
+    H5Awrite(a, H5T_NATIVE_INT64, &v);
+    H5Aclose(a);
+    H5Fclose(f);
+    const RestoredRun v1 = read_run_file(p);
+    EXPECT_EQ(v1.format_version, 1);
+    EXPECT_EQ(v1.sim.ff.local_damping, 0.0);
+    EXPECT_EQ(v1.sim.step, s.step);
+}
+
 TEST_F(CorruptFile, ANonGougeFileIsRefused) {
     const std::string p = (dir / "other.h5").string();
     const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);

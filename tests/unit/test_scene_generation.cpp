@@ -2,6 +2,8 @@
 // HCP geometry exact, every roughness particle held by bonds, outer sheets selectable.
 
 #include "contact/bonds.hpp"
+#include "core/errors.hpp"
+#include "io/drive_reader.hpp"
 #include "io/scene_loader.hpp"
 #include "scene/sheared_layer.hpp"
 
@@ -10,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <numbers>
 
 using namespace gouge;
 
@@ -116,6 +119,41 @@ TEST(ShearedLayer, OuterSheetsAreSelectableBoundarySets) {
     EXPECT_EQ(s.sim.sets[1].members.size(), 30u);
     for (Index i : s.sim.sets[0].members) EXPECT_NEAR(s.sim.p.x(1, i), 1.0, 1e-9);
     EXPECT_GT(s.sim.bonds.size(), 100);
+}
+
+// ESyS-Particle's default mass convention: m = rho r^3 (no 4/3 pi), I = (2/5) m r^2; the
+// default is m = rho (4/3) pi r^3. Local damping is read from the scene and a drive patch.
+TEST(SceneOptions, MassConventionAndLocalDamping) {
+    nlohmann::json scene = nlohmann::json::parse(R"({
+      "particles": {"inline": [[1, 0, 0, 0, 0.5, 0], [2, 2, 0, 0, 0.4, 0]]},
+      "density": 2.0,
+      "materials": [{"between": ["gouge", "gouge"], "law": "hooke_cundall_strack",
+                     "kn": 1e5, "ks": 1e5, "mu_static": 0.4, "mu_dynamic": 0.4}]})");
+    const LoadedScene plain = load_scene(scene, "test", ".");
+    EXPECT_DOUBLE_EQ(plain.sim.p.mass[0], 2.0 * 4.0 / 3.0 * std::numbers::pi * 0.125);
+    EXPECT_EQ(plain.sim.ff.local_damping, 0.0);
+    scene["mass"] = "r3";
+    scene["local_damping"] = 0.7;
+    const LoadedScene esys = load_scene(scene, "test", ".");
+    EXPECT_DOUBLE_EQ(esys.sim.p.mass[0], 2.0 * 0.125);
+    EXPECT_DOUBLE_EQ(esys.sim.p.mass[1], 2.0 * 0.064);
+    EXPECT_DOUBLE_EQ(esys.sim.p.inv_inertia[1], 1.0 / (0.4 * 2.0 * 0.064 * 0.16));
+    EXPECT_EQ(esys.sim.ff.local_damping, 0.7);
+
+    Simulation sim = esys.sim;
+    apply_drive_patch(sim, nlohmann::json{{"local_damping", 0.1}}, "patch");
+    EXPECT_EQ(sim.ff.local_damping, 0.1);
+    apply_drive_patch(sim, nlohmann::json{{"damping", 0.5}}, "patch");
+    EXPECT_EQ(sim.ff.local_damping, 0.1);  // kept when the patch does not say
+
+    for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+             {"mass", "r2"}, {"local_damping", 1.0}, {"local_damping", -0.1}}) {
+        nlohmann::json bad = scene;
+        bad[key] = value;
+        EXPECT_THROW(load_scene(bad, "test", "."), ConfigError) << key << " " << value;
+    }
+    EXPECT_THROW(apply_drive_patch(sim, nlohmann::json{{"local_damping", 2}}, "patch"),
+                 ConfigError);
 }
 
 }  // namespace
