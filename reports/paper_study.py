@@ -383,7 +383,7 @@ def drop_table_csv(events):
     return buf.getvalue()
 
 
-def page(summary, study, items):
+def page(summary, study, items, note=""):
     h = study["hours"]
     lines = [
         "# The paper study: %s" % ", ".join(summary.get("campaigns", [])), "",
@@ -418,11 +418,20 @@ def page(summary, study, items):
     lines += ["", "%d statements agree, %d differ, %d cannot be judged from this campaign."
               % (agree, differ, len(items) - agree - differ), "",
               "![Fig. 6](fig6_drop_vs_amplitude.png)", ""]
+    if note.strip():
+        lines += ["## How this run was made", "", note.strip(), ""]
     return "\n".join(lines)
 
 
-def publish(folder, outdir, log=None):
+def publish(folder, outdir, log=None, note_file=None):
     logged = log_seconds(log) if log else None  # a bad path fails before any output
+    note = ""
+    if note_file:
+        try:
+            with open(note_file, encoding="utf-8") as f:
+                note = f.read()
+        except OSError as e:
+            raise BadInput("%s: cannot read the note (%s)" % (note_file, e.strerror))
     summary, unexpected = make_report.build(folder, outdir)
     c = Campaign(folder)
     events = c.events()
@@ -436,7 +445,7 @@ def publish(folder, outdir, log=None):
     out.write_text("summary.json", json.dumps(summary, indent=1, sort_keys=True,
                                               default=make_report._json))
     out.write_text("drops.csv", drop_table_csv(events))
-    out.write_text("README.md", page(summary, study, items))
+    out.write_text("README.md", page(summary, study, items, note))
     return summary, unexpected
 
 
@@ -447,9 +456,11 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="output folder, e.g. docs/paper-study")
     ap.add_argument("--log", help="the campaign's log (stderr of every `campaign run/resume`): "
                     "the wall time of all its attempts, not only the last ones the database has")
+    ap.add_argument("--note", help="a Markdown file: how the run was made (machine, sessions, "
+                    "load), set at the end of the page")
     a = ap.parse_args(argv)
     try:
-        summary, unexpected = publish(a.dir, a.out, a.log)
+        summary, unexpected = publish(a.dir, a.out, a.log, a.note)
     except BadInput as e:
         sys.stderr.write("paper_study.py: %s\n" % e)
         return 2

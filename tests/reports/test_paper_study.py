@@ -88,6 +88,23 @@ class Published(unittest.TestCase):
         self.assertIn("no `--log`", page)
         self.assertIn("![Fig. 6](fig6_drop_vs_amplitude.png)", page)
 
+    def test_a_note_ends_the_page_and_a_missing_one_is_bad_input(self):
+        note = os.path.join(self.tmp, "note.md")
+        with open(note, "w") as f:
+            f.write("Resumed twice; the machine was shared.\n")
+        out = os.path.join(self.tmp, "with_note")
+        p = subprocess.run([sys.executable, PAPER_STUDY, self.dir, "--out", out, "--note", note],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        page = open(os.path.join(out, "README.md"), encoding="utf-8").read()
+        self.assertTrue(page.rstrip().endswith("Resumed twice; the machine was shared."), page)
+        self.assertIn("## How this run was made", page)
+        bad = subprocess.run([sys.executable, PAPER_STUDY, self.dir, "--out", out, "--note",
+                              os.path.join(self.tmp, "none.md")],
+                             capture_output=True, text=True, timeout=120)
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("none.md", bad.stderr)
+
     def test_missing_folder_exit_2(self):
         p = publish(os.path.join(self.tmp, "nope"), os.path.join(self.tmp, "o"))
         self.assertEqual(p.returncode, 2)
