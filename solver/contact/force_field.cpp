@@ -113,10 +113,33 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
     b.count = n;
 }
 
-[[gnu::noinline]] void
-gather_batch(const Particles& p,
-             const std::array<HookeCundallStrack, kind_count * kind_count>& material,
-             const PairList& pairs, PairBatch& b) {
+using Materials = std::array<HookeCundallStrack, kind_count * kind_count>;
+using TwoGammas = std::array<double, kind_count * kind_count>;
+
+// Each material's dashpot 2 gamma (0 without one); none at all: no dashpot in the batch.
+bool dashpots(const Materials& material, TwoGammas& out) {
+    bool any = false;
+    for (size_t k = 0; k < material.size(); ++k) {
+        out[k] = material[k].restitution < 1.0 ? two_gamma(material[k].restitution) : 0.0;
+        any |= out[k] > 0.0;
+    }
+    return any;
+}
+
+// A dashpot's inputs: its 2 gamma and the pair's reduced mass (0 for two prescribed particles,
+// which the dashpot then leaves alone).
+[[gnu::noinline]] void gather_dashpots(const Particles& p, const TwoGammas& two_gammas,
+                                       const PairList& pairs, PairBatch& b) {
+    for (int q = 0; q < b.count; ++q) {
+        const Index k = b.k[q];
+        const double inv = p.inv_mass[pairs.owner[k]] + p.inv_mass[pairs.partner[k]];
+        b.two_gamma[q] = two_gammas[pairs.material[k]];
+        b.m_star[q] = inv > 0.0 ? 1.0 / inv : 0.0;
+    }
+}
+
+[[gnu::noinline]] void gather_batch(const Particles& p, const Materials& material,
+                                    const PairList& pairs, PairBatch& b) {
     const double* v = p.v.data();
     const double* w = p.w.data();
     for (int q = 0; q < b.count; ++q) {
@@ -169,9 +192,8 @@ gather_batch(const Particles& p,
     }
 }
 
-void pair_forces(Particles& p,
-                 const std::array<HookeCundallStrack, kind_count * kind_count>& material,
-                 bool radius_scaling, PairList& pairs, double dt, ForceWorkspace& ws) {
+void pair_forces(Particles& p, const Materials& material, bool radius_scaling, PairList& pairs,
+                 double dt, ForceWorkspace& ws) {
     const auto [lo, hi] = owner_range(pairs, p.size());
     for (Index i = lo; i < hi; ++i) {
         p.f.col(i).setZero();
@@ -181,16 +203,19 @@ void pair_forces(Particles& p,
         ws.partner_sum_force.setZero();
         ws.partner_sum_torque.setZero();
     }
+    TwoGammas two_gammas;
+    const bool dashpot = dashpots(material, two_gammas);
     PairBatch b;
     const Index end = pairs.owner_begin(hi);
     for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += pair_batch_size) {
         const int count = static_cast<int>(std::min<Index>(pair_batch_size, end - k0));
         select_touching(p, pairs, k0, count, b, ws);
         gather_batch(p, material, pairs, b);
+        if (dashpot) gather_dashpots(p, two_gammas, pairs, b);
         if (radius_scaling)
-            evaluate_batch<true>(dt, b);
+            dashpot ? evaluate_batch<true, true>(dt, b) : evaluate_batch<true>(dt, b);
         else
-            evaluate_batch<false>(dt, b);
+            dashpot ? evaluate_batch<false, true>(dt, b) : evaluate_batch<false>(dt, b);
         scatter_batch(p, pairs, b, ws);
     }
 }

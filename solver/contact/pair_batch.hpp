@@ -24,6 +24,8 @@ struct PairBatch {
         wjx[pair_batch_size], wjy[pair_batch_size], wjz[pair_batch_size];
     alignas(64) double kn[pair_batch_size], ks[pair_batch_size], mu_s[pair_batch_size],
         mu_d[pair_batch_size];
+    // a dashpot's 2 gamma and the pair's reduced mass (gathered only when a material has one)
+    alignas(64) double two_gamma[pair_batch_size], m_star[pair_batch_size];
     // contact history in, then out
     alignas(64) double sx[pair_batch_size], sy[pair_batch_size], sz[pair_batch_size],
         sliding[pair_batch_size];
@@ -36,7 +38,9 @@ struct PairBatch {
 };
 
 // Forces and torques of the pairs [0, b.count), and their springs and sliding flags advanced.
-template <bool radius_scaling>  // a template parameter: a run-time flag blocks vectorisation
+// Template parameters: a run-time flag blocks vectorisation. Without a dashpot the normal force
+// is kn delta exactly, as before dashpots existed.
+template <bool radius_scaling, bool dashpot = false>
 [[gnu::noinline]] inline void evaluate_batch(double dt, PairBatch& b) {
     const int count = b.count;
 #pragma omp simd
@@ -65,8 +69,11 @@ template <bool radius_scaling>  // a template parameter: a run-time flag blocks 
         const double scale = radius_scaling ? sum * 0.25 : 1.0;
         double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], sliding = b.sliding[q];
         double fn, ftx, fty, ftz;
+        // v_n > 0 while i approaches j; the dashpot pushes against the approach.
+        const double f_damp =
+            dashpot ? dashpot_force(b.two_gamma[q], b.m_star[q], b.kn[q] * scale, vn) : -0.0;
         hooke_cundall_strack(b.kn[q], b.ks[q], b.mu_s[q], b.mu_d[q], nx, ny, nz, sum - dist, vtx,
-                             vty, vtz, dt, scale, sx, sy, sz, sliding, fn, ftx, fty, ftz);
+                             vty, vtz, dt, scale, f_damp, sx, sy, sz, sliding, fn, ftx, fty, ftz);
         // An open contact forgets its spring and exerts nothing.
         b.state[q] = touching ? (sliding != 0.0 ? 2.0 : 1.0) : 0.0;
         b.sx[q] = touching ? sx : 0.0;

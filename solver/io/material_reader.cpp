@@ -14,7 +14,7 @@ HookeCundallStrack read_material(JsonReader& r, const json& m, const std::string
         r.object(m, path, {"between", "law", "k"});
         h.kn = r.number(m, path, "k", std::nullopt, positive("M0/t0^2"));
     } else {
-        r.object(m, path, {"between", "law", "kn", "ks", "mu_static", "mu_dynamic"});
+        r.object(m, path, {"between", "law", "kn", "ks", "mu_static", "mu_dynamic", "restitution"});
         h.kn = r.number(m, path, "kn", std::nullopt, positive("M0/t0^2"));
         h.ks = r.number(m, path, "ks", std::nullopt, non_negative("M0/t0^2"));
         h.mu_static = r.number(m, path, "mu_static", std::nullopt, non_negative());
@@ -22,6 +22,7 @@ HookeCundallStrack read_material(JsonReader& r, const json& m, const std::string
         if (h.mu_dynamic > h.mu_static)
             r.error(path + "/mu_dynamic", m.value("mu_dynamic", json()),
                     "must be <= mu_static (" + std::to_string(h.mu_static) + ")");
+        h.restitution = r.number(m, path, "restitution", 1.0, in_range(0.01, 1.0));
     }
     return h;
 }

@@ -156,6 +156,9 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
             names.push_back(ff.law_name[k]);
         }
         h5::write(f, "/forcefield/materials", mat.data(), ff.material.size(), 4);
+        std::vector<double> restitution;
+        for (const auto& m : ff.material) restitution.push_back(m.restitution);
+        h5::write(f, "/forcefield/restitution", restitution.data(), restitution.size());
         h5::write_string(f, "/forcefield/law_names", names.dump());
         std::vector<double> walls;
         for (const auto& w : ff.walls)
@@ -359,6 +362,11 @@ RestoredRun read_run_file(const std::string& path) {
                           materials[4 * k + 3]};
         if (names.is_array() && k < names.size() && names[k].is_string())
             ff.law_name[k] = names[k].get<std::string>();
+    }
+    if (version >= 2) {  // version 1 had no dashpots
+        const auto restitution = h5::read_double(f, "/forcefield/restitution");
+        need(restitution.size(), ff.material.size(), "/forcefield/restitution");
+        for (size_t k = 0; k < ff.material.size(); ++k) ff.material[k].restitution = restitution[k];
     }
     const auto walls = h5::read_double(f, "/forcefield/walls");
     for (size_t k = 0; k + 3 < walls.size(); k += 4)

@@ -16,7 +16,8 @@
 
 namespace gouge {
 
-// Version 2 (2026-12-16): /forcefield/local_damping. Version-1 files are read (no local damping).
+// Version 2 (2026-12-16): /forcefield/local_damping and /forcefield/restitution. Version-1 files
+// are read (no local damping, no dashpots).
 inline constexpr std::int64_t run_file_format_version = 2;
 inline constexpr std::int64_t oldest_readable_run_file_version = 1;
 

@@ -68,6 +68,45 @@ TEST_P(HeadOn, DurationAndRestitutionMatchTheLinearSpring) {
     EXPECT_NEAR(imp.v_after_0[0] + imp.v_after_1[0], 0.0, 1e-12);
 }
 
+// The restitution e that a spring k and a never-attractive dashpot c = 2 gamma sqrt(m* k) give a
+// head-on impact: m* x'' = -max(0, k x + c x'), x(0) = 0, x'(0) = 1, integrated by RK4 in tiny
+// steps until the force vanishes on the way out; e = -x'(then). (Without the clamp e would be
+// exp(-gamma pi / sqrt(1 - gamma^2)): the nominal value.)
+double clamped_restitution(double e_nominal) {
+    const double m = 1.0, k = 1.0, c = two_gamma(e_nominal) * std::sqrt(m * k);
+    auto acc = [&](double x, double v) { return -std::max(0.0, k * x + c * v) / m; };
+    double x = 0.0, v = 1.0;
+    const double h = 1e-5;
+    for (int step = 0; step < 10000000; ++step) {
+        const double k1x = v, k1v = acc(x, v);
+        const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        if (v < 0 && k * x + c * v <= 0) return -v;
+    }
+    return NAN;
+}
+
+TEST_P(HeadOn, ADashpotGivesTheRestitutionOfTheClampedSpringDashpot) {
+    for (const double e_nominal : {0.9, 0.5}) {
+        const double v = 0.1, r = 0.5;
+        Simulation s = make_sim(spheres({{1, Vec3(0, 0, 0), r, Vec3(v, 0, 0)},
+                                         {2, Vec3(1.0 + 1e-4, 0, 0), r, Vec3(-v, 0, 0)}}),
+                                1e-7);
+        for (auto& m : s.ff.material) m.restitution = e_nominal;
+        s.integrator = GetParam();
+        const Impact imp = collide(s);
+        const double e = -(imp.v_after_0[0] - imp.v_after_1[0]) / (2 * v);
+        const double expected = clamped_restitution(e_nominal);
+        EXPECT_NEAR(e, expected, 2e-3) << "nominal " << e_nominal;
+        EXPECT_GT(expected, e_nominal);  // the clamp: a little more rebound than nominal
+        EXPECT_LT(expected, e_nominal + 0.1);
+        EXPECT_NEAR(imp.v_after_0[0] + imp.v_after_1[0], 0.0, 1e-12);  // momentum
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Integrators, HeadOn,
                          ::testing::Values(Integrator::symplectic_euler,
                                            Integrator::velocity_verlet));

@@ -100,20 +100,24 @@ TEST_F(CorruptFile, NewerVersionIsRefused) {
     EXPECT_NE(message(p).find("written by a newer gouge"), std::string::npos) << message(p);
 }
 
-// Version 2 added /forcefield/local_damping: it round-trips, and a version-1 file (without it)
-// is still read, with no local damping.
-TEST_F(CorruptFile, AVersionOneFileIsReadWithoutLocalDamping) {
+// Version 2 added /forcefield/local_damping and /forcefield/restitution: they round-trip, and a
+// version-1 file (without them) is still read, with no local damping and no dashpot.
+TEST_F(CorruptFile, AVersionOneFileIsReadWithoutLocalDampingOrDashpots) {
     Simulation s = sheared_packing(8, 4);
     s.ff.local_damping = 0.3;
+    s.ff.material[0].restitution = 0.7;
     s.prepare();
     const std::string p = (dir / "v2.h5").string();
     write_run_file(p, s, nlohmann::json::object(), current_provenance({}));
     const RestoredRun v2 = read_run_file(p);
     EXPECT_EQ(v2.format_version, run_file_format_version);
     EXPECT_EQ(v2.sim.ff.local_damping, 0.3);
+    EXPECT_EQ(v2.sim.ff.material[0].restitution, 0.7);
+    EXPECT_EQ(v2.sim.ff.material[1].restitution, 1.0);
 
     const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     H5Ldelete(f, "/forcefield/local_damping", H5P_DEFAULT);
+    H5Ldelete(f, "/forcefield/restitution", H5P_DEFAULT);
     const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
     const std::int64_t v = 1;
     H5Awrite(a, H5T_NATIVE_INT64, &v);
@@ -122,6 +126,7 @@ TEST_F(CorruptFile, AVersionOneFileIsReadWithoutLocalDamping) {
     const RestoredRun v1 = read_run_file(p);
     EXPECT_EQ(v1.format_version, 1);
     EXPECT_EQ(v1.sim.ff.local_damping, 0.0);
+    EXPECT_EQ(v1.sim.ff.material[0].restitution, 1.0);
     EXPECT_EQ(v1.sim.step, s.step);
 }
 

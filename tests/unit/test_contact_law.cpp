@@ -22,6 +22,29 @@ TEST(HookeCundallStrack, NormalForceIsRepulsiveAndLinear) {
     EXPECT_EQ(f.tangential.norm(), 0.0);
 }
 
+TEST(HookeCundallStrack, ADashpotPushesAgainstTheApproachAndNeverPulls) {
+    HookeCundallStrack damped = law;
+    damped.restitution = 0.5;
+    const double g = two_gamma(0.5);  // 2 gamma = 2 ln 2 / sqrt(pi^2 + ln^2 2)
+    EXPECT_NEAR(g, 2 * std::log(2.0) / std::sqrt(M_PI * M_PI + std::log(2.0) * std::log(2.0)),
+                1e-15);
+    const Vec3 n(1, 0, 0);
+    const double delta = 2e-3, m_star = 0.25, c = g * std::sqrt(m_star * 1e4);
+    ShearHistory h;
+    // Approaching at 0.01: more than the spring; leaving at 0.01: less.
+    EXPECT_DOUBLE_EQ(
+        -evaluate(damped, n, delta, Vec3::Zero(), 1e-3, 1.0, h, 0.01, m_star).normal[0],
+        1e4 * delta + c * 0.01);
+    EXPECT_DOUBLE_EQ(
+        -evaluate(damped, n, delta, Vec3::Zero(), 1e-3, 1.0, h, -0.01, m_star).normal[0],
+        1e4 * delta - c * 0.01);
+    // Leaving fast: zero, not attraction.
+    EXPECT_EQ(evaluate(damped, n, delta, Vec3::Zero(), 1e-3, 1.0, h, -10.0, m_star).normal[0], 0.0);
+    // Restitution 1 is the spring alone, exactly.
+    EXPECT_EQ(evaluate(law, n, delta, Vec3::Zero(), 1e-3, 1.0, h, 0.01, m_star).normal[0],
+              -1e4 * delta);
+}
+
 TEST(HookeCundallStrack, SticksBelowTheStaticCapThenSlidesAtTheDynamicOne) {
     ShearHistory h;
     const Vec3 n(0, 0, 1), vt(1, 0, 0);

@@ -122,8 +122,9 @@ TEST(ShearedLayer, OuterSheetsAreSelectableBoundarySets) {
 }
 
 // ESyS-Particle's default mass convention: m = rho r^3 (no 4/3 pi), I = (2/5) m r^2; the
-// default is m = rho (4/3) pi r^3. Local damping is read from the scene and a drive patch.
-TEST(SceneOptions, MassConventionAndLocalDamping) {
+// default is m = rho (4/3) pi r^3. Local damping is read from the scene and a drive patch, a
+// material's restitution from its entry.
+TEST(SceneOptions, MassConventionLocalDampingAndRestitution) {
     nlohmann::json scene = nlohmann::json::parse(R"({
       "particles": {"inline": [[1, 0, 0, 0, 0.5, 0], [2, 2, 0, 0, 0.4, 0]]},
       "density": 2.0,
@@ -146,6 +147,13 @@ TEST(SceneOptions, MassConventionAndLocalDamping) {
     apply_drive_patch(sim, nlohmann::json{{"damping", 0.5}}, "patch");
     EXPECT_EQ(sim.ff.local_damping, 0.1);  // kept when the patch does not say
 
+    scene["materials"][0]["restitution"] = 0.6;
+    EXPECT_EQ(load_scene(scene, "test", ".").sim.ff.material[0].restitution, 0.6);
+    for (const double e : {0.0, 1.5}) {
+        nlohmann::json bad = scene;
+        bad["materials"][0]["restitution"] = e;
+        EXPECT_THROW(load_scene(bad, "test", "."), ConfigError) << e;
+    }
     for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
              {"mass", "r2"}, {"local_damping", 1.0}, {"local_damping", -0.1}}) {
         nlohmann::json bad = scene;
