@@ -153,11 +153,13 @@ class Table:
 
     # --- the stages ---------------------------------------------------------------------------
 
-    def run(self, args, out, log):
-        """One `dem run`, unless its output exists (then the stage is done)."""
+    def run(self, args, out, log, choice):
+        """One `dem run`, unless its output exists (then the stage is done). A choice with
+        "force": true runs past dem's time-step guard (dt_safety 0.5 of sqrt(m/k))."""
         if os.path.isfile(out):
             return out
-        cmd = [self.dem, "run"] + args + ["--out", out, "--threads", "1"]
+        cmd = [self.dem, "run"] + args + ["--out", out, "--threads", "1"] + \
+            (["--force"] if choice.get("force") else [])
         with open(log, "w") as f:
             f.write(" ".join(cmd) + "\n")
             f.flush()
@@ -181,7 +183,7 @@ class Table:
         with open(path, "w") as f:
             json.dump(scene, f, indent=1)
         return self.run([path], os.path.join(self.out, key + ".h5"),
-                        os.path.join(self.out, key + ".log")), scene
+                        os.path.join(self.out, key + ".log"), choice), scene
 
     def patch(self, name, choice, pressure, velocity):
         doc = load_json(os.path.join(ROOT, "campaigns/scenes/shear_40MPa.json"))
@@ -202,12 +204,12 @@ class Table:
             t = self.end_time(start) + self.scale["preshear_t0"]
             start = self.run(["--restart", start, "--drive",
                               self.patch("preshear", choice, pressure, 0.2), "--until", repr(t)],
-                             stem + "_preshear.h5", stem + "_preshear.log")
+                             stem + "_preshear.h5", stem + "_preshear.log", choice)
         t_start = self.end_time(start)
         out = self.run(["--restart", start, "--drive",
                         self.patch("shear", choice, pressure, 0.004),
                         "--until", repr(t_start + self.shear_t0)],
-                       stem + "_shear.h5", stem + "_shear.log")
+                       stem + "_shear.h5", stem + "_shear.log", choice)
         return out, t_start
 
     # --- the measures -------------------------------------------------------------------------
