@@ -273,10 +273,17 @@ def fig_reference(c, out, p, mark):
         raise Skip("the reference run at %s has no readable output" % fmt_p(p))
     s = c.series(ref)
     vt = c.vibration_times(ref)
+    # The shear only: the series also holds the consolidation, whose start (μ far below 0 while
+    # the servos close the gap) would squash the μ axis.
+    cons = c.series(c.run_by_id.get(ref.get("parent"))) if ref.get("parent") else None
+    t_shear = float(cons["time"][-1]) if cons is not None and len(cons["time"]) else -np.inf
+    keep = s["time"] >= t_shear
+    if not keep.any():
+        keep = np.ones(len(s["time"]), bool)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    plot_series(a1, s["time"], s["mu"], color="k", lw=0.7)
-    plot_series(a2, s["time"], s["kinetic_energy"], color="k", lw=0.7)
-    positive_log(a2, s["kinetic_energy"], min_ratio=20)
+    plot_series(a1, s["time"][keep], s["mu"][keep], color="k", lw=0.7)
+    plot_series(a2, s["time"][keep], s["kinetic_energy"][keep], color="k", lw=0.7)
+    positive_log(a2, s["kinetic_energy"][keep], min_ratio=20)
     for k, tp in vt.items():
         red = mark is not None and k == mark
         for ax in (a1, a2):
@@ -292,7 +299,8 @@ def fig_reference(c, out, p, mark):
         a1.set_title("Reference run, σn = %s (no vibration times recorded yet)" % fmt_p(p))
     files = out.save_figure(fig, "fig3_4_reference_p%gMPa" % p)
     return files, ("Reference run at σn = %s: friction coefficient μ(t) and gouge kinetic energy "
-                   "K_tot(t); dashed lines mark the %d vibration times t′." % (fmt_p(p), len(vt)))
+                   "K_tot(t) from the start of shear; dashed lines mark the %d vibration times t′."
+                   % (fmt_p(p), len(vt)))
 
 
 # The paper's statements on its reference runs (Ferdowsi et al. 2013, Sec. 3, Figs. 3 and 4).
