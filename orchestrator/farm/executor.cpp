@@ -45,10 +45,16 @@ void apply_speed_settings(const campaign::Spec& spec, Simulation& sim) {
     if (spec.skin > 0) sim.set_skin(spec.skin);
 }
 
+// A run file or checkpoint read back, with the command line's speed settings.
+RestoredRun restore(const campaign::Spec& spec, const std::string& path) {
+    RestoredRun r = read_run_file(path);
+    apply_speed_settings(spec, r.sim);
+    return r;
+}
+
 // The reference's state at the start of shear: the consolidated state with the shear patch.
 RestoredRun shear_start(const campaign::Spec& spec, const json& job) {
-    RestoredRun r = read_run_file(job.at("start").get<std::string>());
-    apply_speed_settings(spec, r.sim);
+    RestoredRun r = restore(spec, job.at("start").get<std::string>());
     apply_drive_patch(r.sim, plan::shear_patch(spec, job.at("pressure")), "shear patch");
     r.sim.sample_every = spec.shear.sample_every;
     return r;
@@ -78,8 +84,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
     }
     if (kind == "reference") {
         const std::string resume = job.value("resume", "");
-        RestoredRun r = resume.empty() ? shear_start(spec, job) : read_run_file(resume);
-        apply_speed_settings(spec, r.sim);
+        RestoredRun r = resume.empty() ? shear_start(spec, job) : restore(spec, resume);
         first_step = r.sim.step;
         req.steps = steps_until(r.sim, job.at("until"));
         total = std::max<std::int64_t>(1, req.steps);
@@ -118,8 +123,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
             if (t <= fork_time + 1e-12 && t > best_time && fs::exists(path))
                 best = path, best_time = t;
         }
-        RestoredRun r = best.empty() ? shear_start(spec, job) : read_run_file(best);
-        apply_speed_settings(spec, r.sim);
+        RestoredRun r = best.empty() ? shear_start(spec, job) : restore(spec, best);
         req.steps = steps_until(r.sim, fork_time);
         const Provenance prov = current_provenance(r.scene, job.at("reference"));
         const RunSummary s = execute_run(r.sim, r.scene, prov, req);
@@ -127,8 +131,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
         return;
     }
     if (kind == "perturbed") {
-        RestoredRun r = read_run_file(job.at("start").get<std::string>());
-        apply_speed_settings(spec, r.sim);
+        RestoredRun r = restore(spec, job.at("start").get<std::string>());
         const double t_prime = job.at("t_prime");
         const json patch =
             plan::vibration_patch(spec, job.at("amplitude"), t_prime, job.value("twin", 0));
