@@ -1,8 +1,10 @@
 #pragma once
 // A clean stop asked for by a signal. The programs install the handlers; the step loop polls
 // stop_requested() between steps and throws Interrupted, so a run ends with its state whole and
-// nothing half-written under a final name. A second signal ends the process at once (the
-// default action), for a user who does not want to wait.
+// nothing half-written under a final name. A second signal more than a second after the first
+// ends the process at once (the default action), for a user who does not want to wait; one
+// sooner is the same request delivered twice (`timeout` signals the child and then its process
+// group) and changes nothing.
 
 #include <stdexcept>
 #include <string>
