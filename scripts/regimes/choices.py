@@ -10,8 +10,10 @@ at V = 0.2 unless the choice says no, then shear at the paper's V = 0.004 for --
 `dem run`, one thread a run, --jobs runs at once. Every stage is a file in DIR: an interrupted
 table continues where it stopped. Then each shear's second part (from 1 t0 after its start) is
 summarised by reports/regime.py (the one definition of a slip) with error bars from 5 block
-means, scored against the paper's statements, and written to DIR/choices.json, DIR/choices.md
-and DIR/<choice>.png.
+means, with the σn hold and the fraction of a 500/1000/1500 Hz vibration of the outer sheet that
+reaches the roughness layer (scripts/regimes/transmission.py, on the shear's end state), scored
+against the paper's statements, and written to DIR/choices.json, DIR/choices.md and
+DIR/<choice>.png.
 
 --consolidated 40=RUN.h5 reuses a finished consolidation of the baseline scene at that pressure
 (e.g. a campaign's). --scale smoke runs the smoke scene for seconds: a check of the machinery.
@@ -30,11 +32,17 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "reports"))
 import regime  # noqa: E402  the one definition of a slip
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import transmission  # noqa: E402  what of the vibration reaches the roughness layer
+from cli import BadInput, guarded  # noqa: E402
 
 MPA = 150.0  # model stress units per MPa (SPEC: 40 MPa = 6000)
 PRESSURES = (4, 40)
 PAPER = {4: {"mu": (0.2, 0.3), "regime": "steady sliding"},
          40: {"mu": (0.1, 0.3), "regime": "stick-slip, K jumps of 2-3 orders"}}
+# Vibration frequencies (1/t0) whose transmission to the roughness layer each row reports; the
+# paper's is 1000, near the block's cut-off (docs/regimes.md §9).
+TRANSMISSION_HZ = (500, 1000, 1500)
 SCALES = {
     # the campaign whose scene and consolidation protocol a row uses, pre-shear length (t0),
     # the ramp skipped before statistics, the default shear length
@@ -43,10 +51,6 @@ SCALES = {
     "smoke": {"campaign": "campaigns/smoke.json", "preshear_t0": 0.05, "skip_t0": 0.02,
               "shear_t0": 0.15, "consolidation": {"servo_gain": 1e-5}},  # it has no 4 MPa
 }
-
-
-class BadInput(Exception):
-    pass
 
 
 def merge(base, patch):
@@ -212,6 +216,18 @@ class Table:
                        stem + "_shear.h5", stem + "_shear.log", choice)
         return out, t_start
 
+    def transmission(self, choice, pressure, state):
+        """What reaches the substrate's roughness layer of a vibration of the outer sheet, per
+        frequency, on the shear's end state (scripts/regimes/transmission.py); a stage file."""
+        folder = os.path.join(self.out, "%s_%dMPa_transmission" % (choice["name"], pressure))
+        path = os.path.join(folder, "transmission.json")
+        if not os.path.isfile(path):
+            transmission.Measurement(self.dem, state, folder, TRANSMISSION_HZ, 1e-5,
+                                     choice.get("force", False)).measure()
+        doc = load_json(path)
+        return {"%g" % r["frequency"]: r["substrate_roughness"]["transmission"]
+                for r in doc["rows"]}
+
     # --- the measures -------------------------------------------------------------------------
 
     def measure(self, path, t_start, pressure):
@@ -297,7 +313,10 @@ class Table:
             for (name, p), f in shears.items():
                 try:
                     path, t_start = f.result()
-                    results.setdefault(name, {})[p] = self.measure(path, t_start, p)
+                    row = self.measure(path, t_start, p)
+                    choice = next(c for c in self.choices if c["name"] == name)
+                    row["transmission"] = self.transmission(choice, p, path)
+                    results.setdefault(name, {})[p] = row
                 except RuntimeError as e:
                     failures.append(str(e))
         table = []
@@ -337,18 +356,33 @@ def markdown(doc):
             if x["slip_count"] else "—"
         return mu, slips, jumps
 
+    def both(r, what):
+        return " / ".join(what(r["pressures"][str(p)]) if str(p) in r["pressures"] else "—"
+                          for p in (40, 4))
+
+    def hold(x):
+        return "%.3f–%.3f" % (x["sigma_n_rel_p5"], x["sigma_n_rel_p95"])
+
+    def through(x):
+        t = x.get("transmission", {}).get("1000")
+        return "—" if t is None else "%.2f" % t
+
     lines = ["| choice | μ 40 MPa (p5–p95) | slips 40 MPa | K jump 40 MPa | μ 4 MPa | "
-             "slips 4 MPa | K jump 4 MPa | passes | distance |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "slips 4 MPa | K jump 4 MPa | σn/σ0 p5–p95 (40 / 4) | 1 kHz reaching the "
+             "roughness (40 / 4) | passes | distance |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in doc["choices"]:
         m40, s40, k40 = cell(r, 40)
         m4, s4, k4 = cell(r, 4)
         sc = r["score"]
         passed = [k for k, v in sc.items() if k != "distance" and v]
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %.3f |" % (
-            r["name"], m40, s40, k40, m4, s4, k4, ", ".join(passed) or "none", sc["distance"]))
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f |" % (
+            r["name"], m40, s40, k40, m4, s4, k4, both(r, hold), both(r, through),
+            ", ".join(passed) or "none", sc["distance"]))
     lines += ["", "%s scale, %.3g t0 of shear at V = 0.004 per row; statistics from %.3g t0 "
-              "after its start (μ ± the standard error of 5 block means)."
+              "after its start (μ ± the standard error of 5 block means). 1 kHz reaching the "
+              "roughness: the substrate roughness layer's mean Y amplitude over the driven "
+              "sheet's, A = 1e-5 L0, on the shear's end state (scripts/regimes/transmission.py)."
               % (doc["scale"], doc["shear_t0"], SCALES[doc["scale"]]["skip_t0"])]
     if doc["failures"]:
         lines += ["", "Failed: " + "; ".join(doc["failures"])]
@@ -370,18 +404,14 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.jobs < 1 or (a.shear is not None and not a.shear > 0):
         ap.error("--jobs and --shear must be positive")
-    try:
+
+    def body():
         if not os.access(a.dem, os.X_OK):
             raise BadInput("%s: no dem executable (build first: bash scripts/build)" % a.dem)
         doc = Table(a).build()
-    except BadInput as e:
-        sys.stderr.write("choices.py: %s\n" % e)
-        return 2
-    except RuntimeError as e:
-        sys.stderr.write("choices.py: %s\n" % e)
-        return 1
-    sys.stdout.write(markdown(doc))
-    return 1 if doc["failures"] else 0
+        sys.stdout.write(markdown(doc))
+        return 1 if doc["failures"] else 0
+    return guarded("choices.py", body)
 
 
 if __name__ == "__main__":

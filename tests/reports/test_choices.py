@@ -6,6 +6,7 @@ Run: python3 tests/reports/test_choices.py [DEM]   (DEM defaults to build/bin/de
 Prints "N passed, M failed" as its last line and exits non-zero on any failure.
 """
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -16,6 +17,7 @@ import unittest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "regimes"))
 import choices  # noqa: E402
+import transmission  # noqa: E402
 
 SCRIPT = os.path.join(ROOT, "scripts", "regimes", "choices.py")
 DEM = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "bin", "dem")
@@ -52,6 +54,7 @@ class SmokeTable(unittest.TestCase):
                 self.assertLessEqual(p["mu_p5"], p["mu_mean"])
                 self.assertLessEqual(p["mu_mean"], p["mu_p95"])
                 self.assertGreater(p["mu_err"], 0)
+                self.assertEqual(sorted(p["transmission"]), ["1000", "1500", "500"])
             self.assertIn("mu_40", c["score"])
             self.assertTrue(os.path.isfile(os.path.join(self.out, c["name"] + ".png")))
         self.assertIn("| baseline |", self.proc.stdout)
@@ -78,6 +81,35 @@ class SmokeTable(unittest.TestCase):
             p = table(os.path.join(self.tmp, "bad"), *extra)
             self.assertEqual(p.returncode, 2, (extra, p.stderr))
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+
+
+    # scripts/regimes/transmission.py on the baseline shear's end state
+    def test_the_driven_sheet_moves_by_the_prescribed_vibration_and_a_slow_one_gets_through(self):
+        state = os.path.join(self.out, "baseline_40MPa_shear.h5")
+        self.assertTrue(os.path.isfile(state), state)
+        out = os.path.join(self.tmp, "transmission")
+        doc = transmission.Measurement(DEM, state, out, [100, 1000], 1e-5).measure()
+        slow, paper = doc["rows"]
+        for r in doc["rows"]:
+            # the outer sheet's mean Y is A f(t) sin(...) exactly; f is tanh(1) at its peak and
+            # within 1.5 % of it over the 3 periods fitted
+            self.assertAlmostEqual(r["driven"] / (1e-5 * math.tanh(1)), 1.0, delta=0.015)
+            for part in transmission.PARTS:
+                self.assertGreaterEqual(r[part]["transmission"], 0.0)
+        # 100 Hz is far below the block's lattice cut-off: the roughness layer moves with it
+        self.assertGreater(slow["substrate_roughness"]["transmission"], 0.8)
+        self.assertLess(slow["substrate_roughness"]["transmission"], 1.3)
+        self.assertEqual([f for f in os.listdir(out) if f.endswith(".h5")], [])
+        with open(os.path.join(out, "transmission.json")) as f:
+            self.assertEqual(json.load(f)["rows"][1]["frequency"], 1000)
+
+    def test_a_missing_state_is_exit_2_with_one_line(self):
+        p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "regimes",
+                                                          "transmission.py"),
+                            "/nonexistent.h5", "--out", self.tmp, "--dem", DEM],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
 
 
 class Pieces(unittest.TestCase):
