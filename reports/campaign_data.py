@@ -14,7 +14,8 @@ import numpy as np
 MPA_TO_MODEL = 150.0  # 1 MPa = 150 model stress units (SPEC.md section 1)
 
 SERIES = ("time", "step", "mu", "shear_stress", "normal_stress", "kinetic_energy",
-          "slip_stick_ratio", "slipping", "sticking", "contacts", "thickness", "drive_x", "drive_y")
+          "slip_stick_ratio", "slipping", "sticking", "contacts", "thickness", "drive_x", "drive_y",
+          "kinetic_energy_bulk")  # the last: run files of format version 3 on
 
 GROUPS = {0: "gouge", 1: "substrate_hcp", 2: "substrate_roughness", 3: "driver_hcp",
           4: "driver_roughness"}

@@ -326,7 +326,8 @@ def reference_regime(c, p):
         return None
     t_from = 0.5 * (t[moving[0]] + t[-1])
     sel = t >= t_from
-    r = regime_summary(t[sel], s["mu"][sel], s["kinetic_energy"][sel])
+    r = regime_summary(t[sel], s["mu"][sel], s["kinetic_energy"][sel],
+                       k_bulk=s["kinetic_energy_bulk"][sel])
     r.pop("slips")
     out = {k: _clean(v) for k, v in r.items()}
     out.update({"t_from": float(t_from), "t_to": float(t[-1]),
@@ -863,6 +864,11 @@ def _regime_cell(g):
                g["slip_count"], f(g["slip_drop_median"]), f(g["slip_drop_max"]),
                f(g["slip_recurrence_median"]), f(g["k_background"]), f(g["k_jump_median"]),
                f(g["k_jump_max"])))
+    if g.get("k_background_bulk") is not None:
+        ours += ("; without its 5 largest particle contributions (a spinning rattler shows "
+                 "there): background %s, peaks median %s×, largest %s×"
+                 % (f(g["k_background_bulk"]), f(g.get("k_jump_median_bulk")),
+                    f(g.get("k_jump_max_bulk"))))
     paper = g.get("paper")
     if paper:
         ours += ("<br>paper: %s, μ %.1f–%.1f, K: %s"

@@ -35,6 +35,14 @@ DROP_COLUMNS = ["pressure_mpa", "vibration_index", "t_prime", "tau_level_mpa", "
                 "run_id"]
 
 
+
+def _layer_jump(g):
+    """The median K jump of a reference's slips over the layer's background: of the bulk K
+    (without the 5 largest particle contributions, where a spinning rattler shows) when the
+    run files have it, else of K."""
+    bulk = g.get("k_jump_median_bulk")
+    return bulk if finite(bulk) else (g.get("k_jump_median") or float("nan"))
+
 def finite(v):
     return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
 
@@ -253,12 +261,19 @@ def statements(summary, events):
                g40["slip_drop_max"] or float("nan"), g40["slip_recurrence_median"] or float("nan")),
             g40["slip_count"] >= 3, "at least 3 slips (μ drops > 0.01 within 0.05 t0) in the "
             "second half")
-        add("K jumps at 40 MPa", "2–3 orders of magnitude above the background",
-            "median %.3g×, largest %.3g× the background %.3g" % (
-                g40["k_jump_median"] or float("nan"), g40["k_jump_max"] or float("nan"),
-                g40["k_background"] or float("nan")),
-            finite(g40["k_jump_median"]) and g40["k_jump_median"] >= 100,
-            "the slips' median peak K is ≥ 100× the background")
+        ours = "median %.3g×, largest %.3g× the background %.3g" % (
+            g40["k_jump_median"] or float("nan"), g40["k_jump_max"] or float("nan"),
+            g40["k_background"] or float("nan"))
+        if finite(g40.get("k_jump_median_bulk")):
+            ours += ("; without its 5 largest particle contributions: median %.3g×, largest "
+                     "%.3g× the background %.3g" % (g40["k_jump_median_bulk"],
+                                                     g40["k_jump_max_bulk"] or float("nan"),
+                                                     g40["k_background_bulk"]))
+        jump40 = _layer_jump(g40)
+        add("K jumps at 40 MPa", "2–3 orders of magnitude above the background", ours,
+            finite(jump40) and jump40 >= 100,
+            "the slips' median peak K is ≥ 100× the background (of the bulk K, without its 5 "
+            "largest particle contributions, where the run files have it)")
     if g4:
         add("regime at 4 MPa", "steady sliding: small fluctuations",
             "%d slips, median drop %s" % (g4["slip_count"], "%.3f" % g4["slip_drop_median"]
@@ -267,10 +282,10 @@ def statements(summary, events):
             "slips at 4 MPa smaller than at 40 MPa (median drop)")
     if g40 and g4:
         add("K jumps at 4 MPa against 40 MPa", "clearly smaller than at 40 MPa",
-            "median %.3g× against %.3g×" % (g4["k_jump_median"] or float("nan"),
-                                            g40["k_jump_median"] or float("nan")),
-            (g4["k_jump_median"] or 0) < (g40["k_jump_median"] or 0),
-            "the median jump ratio at 4 MPa is below the one at 40 MPa")
+            "median %.3g× against %.3g×" % (_layer_jump(g4), _layer_jump(g40)),
+            (_layer_jump(g4) or 0) < (_layer_jump(g40) or 0),
+            "the median jump ratio at 4 MPa is below the one at 40 MPa (of the bulk K where "
+            "both have it)")
 
     for p, bound in [("40", 1e-6), ("4", 5e-7)]:
         w = weak.get(p, {}).get("energy_release", {}).get("median")

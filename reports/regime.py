@@ -4,7 +4,9 @@ A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0): it 
 largest mu from `within` before the drop to its bottom (the peak it falls from) and ends where mu
 stops falling; slips closer
 than `merge` (0.1 t0) are one. The K background is the median of K outside slips (from `within`
-before a slip to 0.3 t0 after it); a slip's jump is its peak K over that background.
+before a slip to 0.3 t0 after it); a slip's jump is its peak K over that background. Given the
+bulk K as well (the run file's kinetic_energy_bulk: K without its 5 largest particle
+contributions, where a spinning rattler shows), the same three numbers of it carry `_bulk`.
 docs/regimes.md uses these numbers; scripts/regimes/analyze.py and bench/validate print them.
 """
 
@@ -39,32 +41,51 @@ def slips(t, mu, drop=DROP, within=WITHIN, merge=MERGE):
     return events
 
 
-def summary(t, mu, k, drop=DROP):
-    """mu statistics, slips and K jumps of one series, as the report's summary.json keys."""
+def _median(x):
+    return float(np.median(x)) if len(x) else float("nan")
+
+
+def _jumps(t, k, events):
+    """The K background outside the slips and each slip's peak over it."""
+    in_slip = np.zeros(len(t), bool)
+    peaks = []
+    for t0, t1 in events:
+        in_slip |= (t >= t0 - WITHIN) & (t <= t1 + AFTER)
+        peaks.append(float(k[(t >= t0) & (t <= t1 + WITHIN)].max()))
+    background = float(np.median(k[~in_slip] if (~in_slip).any() else k))
+    return background, peaks, [p / background for p in peaks] if background > 0 else []
+
+
+def summary(t, mu, k, drop=DROP, k_bulk=None):
+    """mu statistics, slips and K jumps of one series, as the report's summary.json keys; with
+    `k_bulk` (NaN where the file predates it) also the bulk's background and jumps, over the
+    samples that have it."""
     t, mu, k = np.asarray(t, float), np.asarray(mu, float), np.asarray(k, float)
     events = slips(t, mu, drop)
-    in_slip = np.zeros(len(t), bool)
-    drops, peaks = [], []
+    drops = []
     for t0, t1 in events:
         sel = (t >= t0) & (t <= t1 + WITHIN)
-        in_slip |= (t >= t0 - WITHIN) & (t <= t1 + AFTER)
         drops.append(float(mu[sel].max() - mu[sel].min()))
-        peaks.append(float(k[sel].max()))
-    background = float(np.median(k[~in_slip] if (~in_slip).any() else k))
-    jumps = [p / background for p in peaks] if background > 0 else []
+    background, peaks, jumps = _jumps(t, k, events)
     starts = [e[0] for e in events]
-
-    def median(x):
-        return float(np.median(x)) if len(x) else float("nan")
-
-    return {"mu_mean": float(mu.mean()), "mu_p5": float(np.percentile(mu, 5)),
-            "mu_p95": float(np.percentile(mu, 95)), "mu_min": float(mu.min()),
-            "mu_max": float(mu.max()), "slip_count": len(events),
-            "slip_drop_median": median(drops),
-            "slip_drop_max": float(max(drops)) if drops else float("nan"),
-            "slip_recurrence_median": median(np.diff(starts)) if len(starts) > 1
-            else float("nan"),
-            "k_background": background, "k_jump_median": median(jumps),
-            "k_jump_max": float(max(jumps)) if jumps else float("nan"),
-            "slips": [{"t_start": float(a), "t_end": float(b), "drop": d, "k_peak": p}
-                      for (a, b), d, p in zip(events, drops, peaks)]}
+    out = {"mu_mean": float(mu.mean()), "mu_p5": float(np.percentile(mu, 5)),
+           "mu_p95": float(np.percentile(mu, 95)), "mu_min": float(mu.min()),
+           "mu_max": float(mu.max()), "slip_count": len(events),
+           "slip_drop_median": _median(drops),
+           "slip_drop_max": float(max(drops)) if drops else float("nan"),
+           "slip_recurrence_median": _median(np.diff(starts)) if len(starts) > 1
+           else float("nan"),
+           "k_background": background, "k_jump_median": _median(jumps),
+           "k_jump_max": float(max(jumps)) if jumps else float("nan"),
+           "slips": [{"t_start": float(a), "t_end": float(b), "drop": d, "k_peak": p}
+                     for (a, b), d, p in zip(events, drops, peaks)]}
+    if k_bulk is not None:
+        kb = np.asarray(k_bulk, float)
+        ok = np.isfinite(kb)
+        bg, bj = float("nan"), []
+        if ok.sum() > 1:
+            inside = [(a, b) for a, b in events if t[ok][0] <= a and b <= t[ok][-1]]
+            bg, _, bj = _jumps(t[ok], kb[ok], inside)
+        out.update({"k_background_bulk": bg, "k_jump_median_bulk": _median(bj),
+                    "k_jump_max_bulk": float(max(bj)) if bj else float("nan")})
+    return out

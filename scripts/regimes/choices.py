@@ -236,11 +236,14 @@ class Table:
         with h5py.File(path, "r") as f:
             s = {k: f["series/" + k][:] for k in ("time", "mu", "kinetic_energy",
                                                    "normal_stress", "thickness")}
+            # run files of format version 3 on: K without its 5 largest particle contributions
+            bulk = f["series/kinetic_energy_bulk"][:] if "kinetic_energy_bulk" in f["series"] \
+                else np.full_like(s["time"], np.nan)
         sel = s["time"] >= t_start + self.scale["skip_t0"]
         t, mu, k = s["time"][sel], s["mu"][sel], s["kinetic_energy"][sel]
         if len(t) < 50:
             raise RuntimeError("%s: only %d samples after the ramp" % (path, len(t)))
-        r = regime.summary(t, mu, k)
+        r = regime.summary(t, mu, k, k_bulk=bulk[sel])
         blocks = np.array_split(mu, 5)
         means = np.array([b.mean() for b in blocks])
         sigma = s["normal_stress"][sel] / (pressure * MPA)
@@ -267,10 +270,10 @@ class Table:
         if 40 in rows:
             r = rows[40]
             out["stick_slip_40"] = bool(r["slip_count"] >= 2 and r["slip_recurrence_median"] > 0.3)
-            out["k_jumps_100x_40"] = bool(r["k_jump_median"] >= 100)
+            out["k_jumps_100x_40"] = bool(layer_jump(r) >= 100)
         if 4 in rows and 40 in rows:
             out["k_jumps_smaller_4"] = bool(not rows[4]["slip_count"] or
-                                            rows[4]["k_jump_median"] * 3 < rows[40]["k_jump_median"])
+                                            layer_jump(rows[4]) * 3 < layer_jump(rows[40]))
         out["distance"] = distance
         return out
 
@@ -342,6 +345,13 @@ class Table:
         return doc
 
 
+def layer_jump(r):
+    """The median K jump over the layer's background: of the bulk K (without the 5 largest
+    particle contributions, where a spinning rattler shows) where the run file has it."""
+    bulk = r.get("k_jump_median_bulk", float("nan"))
+    return bulk if bulk == bulk else r["k_jump_median"]
+
+
 def markdown(doc):
     def cell(r, p):
         x = r["pressures"].get(str(p))
@@ -354,6 +364,9 @@ def markdown(doc):
             if x["slip_count"] else "0"
         jumps = "%.0f× (max %.0f×)" % (x["k_jump_median"], x["k_jump_max"]) \
             if x["slip_count"] else "—"
+        bulk = x.get("k_jump_median_bulk", float("nan"))
+        if x["slip_count"] and bulk == bulk:
+            jumps += "; bulk %.0f× (max %.0f×)" % (bulk, x["k_jump_max_bulk"])
         return mu, slips, jumps
 
     def both(r, what):

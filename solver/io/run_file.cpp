@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fcntl.h>
+#include <limits>
 #include <mutex>
 #include <unistd.h>
 #include <unordered_map>
@@ -253,6 +254,24 @@ std::int64_t check_header(const h5::File& f, const std::string& path) {
         throw CorruptFileError(path + ": the file was not completely written");
     return version;
 }
+
+// The series of a file of `version`: a column the version did not have yet (the one added by
+// version 3) is NaN over its samples.
+void read_series_columns(const h5::File& f, std::int64_t version, const std::string& path,
+                         Series& s) {
+    size_t rows = 0;
+    for (size_t c = 0; c < s.names.size(); ++c) {
+        if (version < 3 && s.names[c] == "kinetic_energy_bulk") continue;
+        s.columns[c] = h5::read_double(f, "/series/" + s.names[c]);
+        rows = s.columns[c].size();
+    }
+    for (size_t c = 0; c < s.names.size(); ++c)
+        if (version < 3 && s.names[c] == "kinetic_energy_bulk")
+            s.columns[c].assign(rows, std::numeric_limits<double>::quiet_NaN());
+    for (const auto& col : s.columns)
+        if (col.size() != s.rows())
+            throw CorruptFileError(path + ": /series columns differ in length");
+}
 }  // namespace
 
 std::uint64_t verify_run_file(const std::string& path) {
@@ -265,13 +284,9 @@ std::uint64_t verify_run_file(const std::string& path) {
 Series read_series(const std::string& path, double* time) {
     const std::lock_guard<std::mutex> lock(hdf5_mutex());
     h5::File f = h5::File::open_read(path);
-    check_header(f, path);
+    const std::int64_t version = check_header(f, path);
     Series s(observable_names());
-    for (size_t c = 0; c < s.names.size(); ++c)
-        s.columns[c] = h5::read_double(f, "/series/" + s.names[c]);
-    for (const auto& col : s.columns)
-        if (col.size() != s.rows())
-            throw CorruptFileError(path + ": /series columns differ in length");
+    read_series_columns(f, version, path, s);
     if (time) *time = h5::attr_double(f, "/", "time");
     return s;
 }
@@ -402,10 +417,7 @@ RestoredRun read_run_file(const std::string& path) {
         sim.sets.push_back(std::move(bs));
     }
 
-    for (size_t c = 0; c < sim.series.names.size(); ++c)
-        sim.series.columns[c] = h5::read_double(f, "/series/" + sim.series.names[c]);
-    for (const auto& col : sim.series.columns)
-        need(col.size(), sim.series.rows(), "a /series column");
+    read_series_columns(f, version, path, sim.series);
 
     // The pair list: rebuilt from the positions of its last build, then its history restored.
     Mat3X x_at_build;

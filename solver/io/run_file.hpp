@@ -17,8 +17,9 @@
 namespace gouge {
 
 // Version 2 (2026-12-16): /forcefield/local_damping and /forcefield/restitution. Version-1 files
-// are read (no local damping, no dashpots).
-inline constexpr std::int64_t run_file_format_version = 2;
+// are read (no local damping, no dashpots). Version 3 (2026-12-16): /series/kinetic_energy_bulk;
+// older files read it as NaN over their samples.
+inline constexpr std::int64_t run_file_format_version = 3;
 inline constexpr std::int64_t oldest_readable_run_file_version = 1;
 
 struct Provenance {

@@ -1,5 +1,7 @@
 #include "observe/observables.hpp"
 
+#include <algorithm>
+#include <array>
 #include <limits>
 #include <numbers>
 
@@ -18,7 +20,8 @@ std::vector<std::string> observable_names() {
             "contacts",
             "thickness",
             "drive_x",
-            "drive_y"};
+            "drive_y",
+            "kinetic_energy_bulk"};
 }
 
 double gouge_kinetic_energy(const Particles& p) {
@@ -27,6 +30,36 @@ double gouge_kinetic_energy(const Particles& p) {
         if (p.group[i].kind != Kind::gouge) continue;
         k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
              0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
+    }
+    return k;
+}
+
+double gouge_kinetic_energy_bulk(const Particles& p) {
+    // The largest few contributions, by index (the smallest index first among equals), so the
+    // sum over the rest runs in particle order like gouge_kinetic_energy's.
+    struct Top {
+        double k;
+        Index i;
+    };
+    std::array<Top, kinetic_energy_bulk_excluded> top;
+    top.fill({-1.0, -1});
+    const auto particle_k = [&p](Index i) {
+        return 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
+               0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
+    };
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.group[i].kind != Kind::gouge) continue;
+        const double k = particle_k(i);
+        if (k <= top.back().k) continue;
+        top.back() = {k, i};
+        for (size_t r = top.size() - 1; r > 0 && top[r].k > top[r - 1].k; --r)
+            std::swap(top[r], top[r - 1]);
+    }
+    double k = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.group[i].kind != Kind::gouge) continue;
+        if (std::any_of(top.begin(), top.end(), [i](const Top& t) { return t.i == i; })) continue;
+        k += particle_k(i);
     }
     return k;
 }
@@ -115,7 +148,7 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
             ratio,     slipping,
             sticking,  contacts,
             thickness, drive_x,
-            drive_y};
+            drive_y,   gouge_kinetic_energy_bulk(p)};
 }
 
 }  // namespace gouge

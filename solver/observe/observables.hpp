@@ -5,6 +5,10 @@
 //   mu              = tau / sigma, from the force the system exerts on the stress set (the
 //                     driving block's outer layer): tau = -F_x / A, sigma = F_y / A, A = Lx * Lz
 //   kinetic_energy  = sum over gouge of m v^2 / 2 + I w^2 / 2
+//   kinetic_energy_bulk = the same without the 5 largest particle contributions: with no
+//                     damping one spinning rattler can hold most of the background and hide the
+//                     layer's (../shared/notes/kinetic-energy-background.md); a burst of a slip
+//                     is spread over many particles and stays
 //   slip_stick_ratio= slipping / sticking contacts among touching pairs with a gouge particle
 //   thickness       = mean Y of the top set minus mean Y of the bottom set
 //   drive_x         = X offset of the top set (driving-block displacement)
@@ -34,6 +38,9 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
                                        const ObservableConfig& cfg);
 
 double gouge_kinetic_energy(const Particles& p);
+inline constexpr int kinetic_energy_bulk_excluded = 5;
+// gouge_kinetic_energy without its kinetic_energy_bulk_excluded largest particle contributions.
+double gouge_kinetic_energy_bulk(const Particles& p);
 // Kinetic energy of every particle that moves freely (inv_mass > 0), translational + rotational.
 double free_kinetic_energy(const Particles& p);
 // Elastic energy stored in touching pairs (normal springs), bonds and walls; shear springs

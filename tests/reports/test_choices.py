@@ -55,6 +55,8 @@ class SmokeTable(unittest.TestCase):
                 self.assertLessEqual(p["mu_mean"], p["mu_p95"])
                 self.assertGreater(p["mu_err"], 0)
                 self.assertEqual(sorted(p["transmission"]), ["1000", "1500", "500"])
+                # the bulk K (run files of format 3): finite, at most the whole
+                self.assertLessEqual(p["k_background_bulk"], p["k_background"])
             self.assertIn("mu_40", c["score"])
             self.assertTrue(os.path.isfile(os.path.join(self.out, c["name"] + ".png")))
         self.assertIn("| baseline |", self.proc.stdout)

@@ -58,6 +58,27 @@ class Slips(unittest.TestCase):
         self.assertAlmostEqual(r["k_jump_median"], 100.0)
         self.assertAlmostEqual(r["k_jump_max"], 100.0)
 
+    def test_a_rattler_hides_the_jumps_of_k_and_not_of_its_bulk(self):
+        t, mu = sawtooth(1.3, 0.03)
+        bulk = np.full_like(t, 0.01)
+        for n in range(1, 8):  # a burst of 1.0 at every slip
+            bulk[np.abs(t - 1.3 * n) < 0.02] = 1.0
+        k = bulk + 0.5  # one spinning particle holding 0.5 throughout
+        r = regime.summary(t, mu, k, k_bulk=bulk)
+        self.assertAlmostEqual(r["k_background"], 0.51)
+        self.assertLess(r["k_jump_median"], 3.0)
+        self.assertAlmostEqual(r["k_background_bulk"], 0.01)
+        self.assertAlmostEqual(r["k_jump_median_bulk"], 100.0)
+        self.assertAlmostEqual(r["k_jump_max_bulk"], 100.0)
+        # A file older than the bulk column: NaN before its restart; only the slips after count.
+        older = bulk.copy()
+        older[t < 4.0] = np.nan
+        r = regime.summary(t, mu, k, k_bulk=older)
+        self.assertAlmostEqual(r["k_jump_median_bulk"], 100.0)
+        r = regime.summary(t, mu, k, k_bulk=np.full_like(t, np.nan))
+        self.assertTrue(np.isnan(r["k_background_bulk"]) and np.isnan(r["k_jump_median_bulk"]))
+        self.assertNotIn("k_background_bulk", regime.summary(t, mu, k))
+
     def test_steady_sliding_has_no_slips_and_nan_slip_statistics(self):
         t = np.arange(0.0, 5.0, DT)
         mu = 0.3 + 0.002 * np.sin(2 * np.pi * t)

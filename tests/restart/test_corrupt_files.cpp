@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -100,29 +101,44 @@ TEST_F(CorruptFile, NewerVersionIsRefused) {
     EXPECT_NE(message(p).find("written by a newer gouge"), std::string::npos) << message(p);
 }
 
-// Version 2 added /forcefield/local_damping and /forcefield/restitution: they round-trip, and a
-// version-1 file (without them) is still read, with no local damping and no dashpot.
-TEST_F(CorruptFile, AVersionOneFileIsReadWithoutLocalDampingOrDashpots) {
+// Version 2 added /forcefield/local_damping and /forcefield/restitution, version 3
+// /series/kinetic_energy_bulk: they round-trip, and older files (without them) are still read,
+// with no local damping, no dashpot, and the bulk kinetic energy NaN over their samples.
+TEST_F(CorruptFile, OlderVersionsAreReadWithoutWhatTheyDidNotHave) {
     Simulation s = sheared_packing(8, 4);
     s.ff.local_damping = 0.3;
     s.ff.material[0].restitution = 0.7;
+    s.sample_every = 10;
     s.prepare();
-    const std::string p = (dir / "v2.h5").string();
+    s.advance(50);
+    const std::string p = (dir / "v3.h5").string();
     write_run_file(p, s, nlohmann::json::object(), current_provenance({}));
-    const RestoredRun v2 = read_run_file(p);
-    EXPECT_EQ(v2.format_version, run_file_format_version);
-    EXPECT_EQ(v2.sim.ff.local_damping, 0.3);
-    EXPECT_EQ(v2.sim.ff.material[0].restitution, 0.7);
-    EXPECT_EQ(v2.sim.ff.material[1].restitution, 1.0);
+    const RestoredRun v3 = read_run_file(p);
+    EXPECT_EQ(v3.format_version, run_file_format_version);
+    EXPECT_EQ(v3.sim.ff.local_damping, 0.3);
+    EXPECT_EQ(v3.sim.ff.material[0].restitution, 0.7);
+    EXPECT_EQ(v3.sim.ff.material[1].restitution, 1.0);
+    ASSERT_GT(v3.sim.series.rows(), 2u);
+    EXPECT_EQ(v3.sim.series.column("kinetic_energy_bulk"), s.series.column("kinetic_energy_bulk"));
 
-    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    H5Ldelete(f, "/forcefield/local_damping", H5P_DEFAULT);
-    H5Ldelete(f, "/forcefield/restitution", H5P_DEFAULT);
-    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
-    const std::int64_t v = 1;
-    H5Awrite(a, H5T_NATIVE_INT64, &v);
-    H5Aclose(a);
-    H5Fclose(f);
+    const auto downgrade = [&p](std::int64_t version, std::initializer_list<const char*> gone) {
+        const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        for (const char* path : gone) H5Ldelete(f, path, H5P_DEFAULT);
+        const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+        H5Awrite(a, H5T_NATIVE_INT64, &version);
+        H5Aclose(a);
+        H5Fclose(f);
+    };
+    downgrade(2, {"/series/kinetic_energy_bulk"});
+    const RestoredRun v2 = read_run_file(p);
+    EXPECT_EQ(v2.format_version, 2);
+    EXPECT_EQ(v2.sim.ff.local_damping, 0.3);
+    EXPECT_EQ(v2.sim.series.rows(), s.series.rows());
+    for (double k : v2.sim.series.column("kinetic_energy_bulk")) EXPECT_TRUE(std::isnan(k));
+    EXPECT_EQ(v2.sim.series.column("kinetic_energy"), s.series.column("kinetic_energy"));
+    EXPECT_EQ(read_series(p).rows(), s.series.rows());
+
+    downgrade(1, {"/forcefield/local_damping", "/forcefield/restitution"});
     const RestoredRun v1 = read_run_file(p);
     EXPECT_EQ(v1.format_version, 1);
     EXPECT_EQ(v1.sim.ff.local_damping, 0.0);
