@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -24,44 +25,47 @@ std::vector<std::string> observable_names() {
             "kinetic_energy_bulk"};
 }
 
-double gouge_kinetic_energy(const Particles& p) {
-    double k = 0.0;
-    for (Index i = 0; i < p.size(); ++i) {
-        if (p.group[i].kind != Kind::gouge) continue;
-        k += 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
-             0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
-    }
-    return k;
-}
-
-double gouge_kinetic_energy_bulk(const Particles& p) {
-    // The largest few contributions, by index (the smallest index first among equals), so the
-    // sum over the rest runs in particle order like gouge_kinetic_energy's.
+GougeKineticEnergy gouge_kinetic_energies(const Particles& p) {
+    // Each gouge particle's K once; the total sums them in particle order. The largest few are
+    // kept by index (the smaller index first among equals), and the bulk sums the rest, also in
+    // particle order.
     struct Top {
         double k;
         Index i;
     };
     std::array<Top, kinetic_energy_bulk_excluded> top;
     top.fill({-1.0, -1});
-    const auto particle_k = [&p](Index i) {
-        return 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
-               0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
-    };
+    thread_local std::vector<double> k_of;
+    thread_local std::vector<Index> gouge;
+    k_of.clear();
+    gouge.clear();
+    GougeKineticEnergy out;
     for (Index i = 0; i < p.size(); ++i) {
         if (p.group[i].kind != Kind::gouge) continue;
-        const double k = particle_k(i);
+        const double k = 0.5 * p.mass[i] * p.v.col(i).squaredNorm() +
+                         0.5 * p.inertia(i) * p.w.col(i).squaredNorm();
+        out.total += k;
+        k_of.push_back(k);
+        gouge.push_back(i);
         if (k <= top.back().k) continue;
         top.back() = {k, i};
         for (size_t r = top.size() - 1; r > 0 && top[r].k > top[r - 1].k; --r)
             std::swap(top[r], top[r - 1]);
     }
-    double k = 0.0;
-    for (Index i = 0; i < p.size(); ++i) {
-        if (p.group[i].kind != Kind::gouge) continue;
-        if (std::any_of(top.begin(), top.end(), [i](const Top& t) { return t.i == i; })) continue;
-        k += particle_k(i);
+    for (size_t g = 0; g < gouge.size(); ++g) {
+        const Index i = gouge[g];
+        if (std::none_of(top.begin(), top.end(), [i](const Top& t) { return t.i == i; }))
+            out.bulk += k_of[g];
     }
-    return k;
+    return out;
+}
+
+double gouge_kinetic_energy(const Particles& p) {
+    return gouge_kinetic_energies(p).total;
+}
+
+double gouge_kinetic_energy_bulk(const Particles& p) {
+    return gouge_kinetic_energies(p).bulk;
 }
 
 double free_kinetic_energy(const Particles& p) {
@@ -124,31 +128,46 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
         if (cfg.bottom_set >= 0)
             thickness = top.mean_position(p)[1] - sets[cfg.bottom_set].mean_position(p)[1];
     }
-    double slipping = 0, sticking = 0, contacts = 0;
-    const Index n = p.size();
-    if (static_cast<Index>(ws.pair_state.size()) == pairs.pair_count()) {
-        for (Index i = 0; i < n; ++i) {
-            const bool gi = p.group[i].kind == Kind::gouge;
-            for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
-                const PairState s = ws.pair_state[k];
-                if (s == PairState::apart) continue;
-                contacts += 1;
-                if (!gi && p.group[pairs.partner[k]].kind != Kind::gouge) continue;
-                if (s == PairState::slipping)
-                    slipping += 1;
-                else
-                    sticking += 1;
-            }
+    // Touching pairs, and among those with a gouge particle the slipping and the sticking ones
+    // (an unknown state counts as sticking). Integer counts: exact in any order, so one
+    // branch-free pass over the pairs; a pair's material row says whether it touches gouge.
+    std::int64_t slipping = 0, sticking = 0, contacts = 0;
+    const Index np = pairs.pair_count();
+    if (static_cast<Index>(ws.pair_state.size()) == np &&
+        static_cast<Index>(pairs.material.size()) == np) {
+        std::array<std::uint8_t, kind_count * kind_count> with_gouge{};
+        for (int a = 0; a < kind_count; ++a) {
+            with_gouge[material_row(Kind::gouge, static_cast<Kind>(a))] = 1;
+            with_gouge[material_row(static_cast<Kind>(a), Kind::gouge)] = 1;
+        }
+        const PairState* state = ws.pair_state.data();
+        const std::uint8_t* row = pairs.material.data();
+        for (Index k = 0; k < np; ++k) {
+            const int s = static_cast<int>(state[k]);
+            const int touching = s != static_cast<int>(PairState::apart);
+            const int gouge = touching & with_gouge[row[k]];
+            const int slips = s == static_cast<int>(PairState::slipping);
+            contacts += touching;
+            slipping += gouge & slips;
+            sticking += gouge & (1 - slips);
         }
     }
-    const double ratio = sticking > 0 ? slipping / sticking : nan;
-    return {t,         static_cast<double>(step),
-            mu,        tau,
-            sigma,     gouge_kinetic_energy(p),
-            ratio,     slipping,
-            sticking,  contacts,
-            thickness, drive_x,
-            drive_y,   gouge_kinetic_energy_bulk(p)};
+    const double ratio = sticking > 0 ? static_cast<double>(slipping) / sticking : nan;
+    const GougeKineticEnergy k = gouge_kinetic_energies(p);
+    return {t,
+            static_cast<double>(step),
+            mu,
+            tau,
+            sigma,
+            k.total,
+            ratio,
+            static_cast<double>(slipping),
+            static_cast<double>(sticking),
+            static_cast<double>(contacts),
+            thickness,
+            drive_x,
+            drive_y,
+            k.bulk};
 }
 
 }  // namespace gouge

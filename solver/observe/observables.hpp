@@ -37,9 +37,13 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
                                        const std::vector<BoundarySet>& sets,
                                        const ObservableConfig& cfg);
 
-double gouge_kinetic_energy(const Particles& p);
 inline constexpr int kinetic_energy_bulk_excluded = 5;
-// gouge_kinetic_energy without its kinetic_energy_bulk_excluded largest particle contributions.
+struct GougeKineticEnergy {
+    double total = 0.0;  // over the gouge particles, in particle order
+    double bulk = 0.0;   // the same without the kinetic_energy_bulk_excluded largest contributions
+};
+GougeKineticEnergy gouge_kinetic_energies(const Particles& p);
+double gouge_kinetic_energy(const Particles& p);
 double gouge_kinetic_energy_bulk(const Particles& p);
 // Kinetic energy of every particle that moves freely (inv_mass > 0), translational + rotational.
 double free_kinetic_energy(const Particles& p);

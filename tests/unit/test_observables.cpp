@@ -1,6 +1,8 @@
-// The gouge kinetic energy and its bulk (without the largest few particle contributions), on
-// hand-made particles whose energies are known exactly.
+// Observables against their definitions: the gouge kinetic energy and its bulk (without the
+// largest few particle contributions) on hand-made particles whose energies are known exactly;
+// the contact counts of a sheared packing with blocks against a plain count over the pairs.
 #include "observe/observables.hpp"
+#include "support/systems.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,6 +52,37 @@ TEST(KineticEnergy, EqualContributionsLeaveOutExactlyFiveAndFewerParticlesLeaveN
     for (Index k = 0; k < 4; ++k) few.v(1, k) = 1.0;
     EXPECT_EQ(gouge_kinetic_energy_bulk(few), 0.0);
     EXPECT_EQ(gouge_kinetic_energy_bulk(resting(10)), 0.0);
+}
+
+TEST(ContactCounts, TouchingPairsAndTheSlippingAndStickingOnesWithGougeAsDefined) {
+    Simulation s = test::sheared_packing(8, 4);
+    for (Index i = 0; i < s.p.size(); ++i)  // a block layer at the bottom
+        if (s.p.x(1, i) < 2.0) s.p.group[i].kind = Kind::hcp;
+    for (auto& m : s.ff.material) m = s.ff.material[0];
+    s.prepare();
+    s.advance(200);
+    double contacts = 0, slipping = 0, sticking = 0;
+    for (Index i = 0; i < s.p.size(); ++i)
+        for (Index k = s.pairs.owner_begin(i); k < s.pairs.owner_end(i); ++k) {
+            const PairState st = s.ws.pair_state[k];
+            if (st == PairState::apart) continue;
+            contacts += 1;
+            if (s.p.group[i].kind != Kind::gouge &&
+                s.p.group[s.pairs.partner[k]].kind != Kind::gouge)
+                continue;
+            (st == PairState::slipping ? slipping : sticking) += 1;
+        }
+    const auto names = observable_names();
+    const auto row = sample_observables(s.time(), s.step, s.p, s.pairs, s.ws, s.sets, s.observe);
+    const auto at = [&](const char* name) {
+        return row[std::find(names.begin(), names.end(), name) - names.begin()];
+    };
+    EXPECT_GT(contacts, sticking + slipping);  // block-block contacts are counted as contacts only
+    EXPECT_GT(sticking, 0);
+    EXPECT_EQ(at("contacts"), contacts);
+    EXPECT_EQ(at("slipping"), slipping);
+    EXPECT_EQ(at("sticking"), sticking);
+    EXPECT_EQ(at("kinetic_energy"), gouge_kinetic_energy(s.p));
 }
 
 TEST(KineticEnergy, TheBulkIsAColumnOfTheSeries) {
