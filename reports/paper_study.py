@@ -28,20 +28,13 @@ import numpy as np  # noqa: E402
 
 from reports import make_report  # noqa: E402
 from reports.campaign_data import MPA_TO_MODEL, BadInput, Campaign  # noqa: E402
+from reports.regime import layer_jump  # noqa: E402
 DROP_COLUMNS = ["pressure_mpa", "vibration_index", "t_prime", "tau_level_mpa", "amplitude",
                 "twin", "friction_drop", "friction_drop_cycle", "friction_deficit",
                 "stress_drop", "energy_release", "energy_release_after", "rs_peak", "rs_ref_peak",
                 "rs_excess_peak", "rs_excess_end", "next_slip", "ref_next_slip", "clock_advance",
                 "run_id"]
 
-
-
-def _layer_jump(g):
-    """The median K jump of a reference's slips over the layer's background: of the bulk K
-    (without the 5 largest particle contributions, where a spinning rattler shows) when the
-    run files have it, else of K."""
-    bulk = g.get("k_jump_median_bulk")
-    return bulk if finite(bulk) else (g.get("k_jump_median") or float("nan"))
 
 def finite(v):
     return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
@@ -269,7 +262,7 @@ def statements(summary, events):
                      "%.3g× the background %.3g" % (g40["k_jump_median_bulk"],
                                                      g40["k_jump_max_bulk"] or float("nan"),
                                                      g40["k_background_bulk"]))
-        jump40 = _layer_jump(g40)
+        jump40 = layer_jump(g40)
         add("K jumps at 40 MPa", "2–3 orders of magnitude above the background", ours,
             finite(jump40) and jump40 >= 100,
             "the slips' median peak K is ≥ 100× the background (of the bulk K, without its 5 "
@@ -282,8 +275,8 @@ def statements(summary, events):
             "slips at 4 MPa smaller than at 40 MPa (median drop)")
     if g40 and g4:
         add("K jumps at 4 MPa against 40 MPa", "clearly smaller than at 40 MPa",
-            "median %.3g× against %.3g×" % (_layer_jump(g4), _layer_jump(g40)),
-            (_layer_jump(g4) or 0) < (_layer_jump(g40) or 0),
+            "median %.3g× against %.3g×" % (layer_jump(g4), layer_jump(g40)),
+            (layer_jump(g4) or 0) < (layer_jump(g40) or 0),
             "the median jump ratio at 4 MPa is below the one at 40 MPa (of the bulk K where "
             "both have it)")
 

@@ -56,6 +56,17 @@ def _jumps(t, k, events):
     return background, peaks, [p / background for p in peaks] if background > 0 else []
 
 
+def layer_jump(r):
+    """The median K jump of a summary's slips over the layer's background: of the bulk K (where a
+    spinning rattler cannot hold the background) when the summary has it, else of K; NaN (or
+    None in a cleaned summary) for neither."""
+    bulk = r.get("k_jump_median_bulk")
+    if bulk is not None and bulk == bulk:
+        return bulk
+    total = r.get("k_jump_median")
+    return float("nan") if total is None else total
+
+
 def summary(t, mu, k, drop=DROP, k_bulk=None):
     """mu statistics, slips and K jumps of one series, as the report's summary.json keys; with
     `k_bulk` (NaN where the file predates it) also the bulk's background and jumps, over the

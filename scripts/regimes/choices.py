@@ -270,10 +270,10 @@ class Table:
         if 40 in rows:
             r = rows[40]
             out["stick_slip_40"] = bool(r["slip_count"] >= 2 and r["slip_recurrence_median"] > 0.3)
-            out["k_jumps_100x_40"] = bool(layer_jump(r) >= 100)
+            out["k_jumps_100x_40"] = bool(regime.layer_jump(r) >= 100)
         if 4 in rows and 40 in rows:
-            out["k_jumps_smaller_4"] = bool(not rows[4]["slip_count"] or
-                                            layer_jump(rows[4]) * 3 < layer_jump(rows[40]))
+            jump4, jump40 = regime.layer_jump(rows[4]), regime.layer_jump(rows[40])
+            out["k_jumps_smaller_4"] = bool(not rows[4]["slip_count"] or jump4 * 3 < jump40)
         out["distance"] = distance
         return out
 
@@ -343,13 +343,6 @@ class Table:
             f.write(markdown(doc))
         os.replace(os.path.join(self.out, "choices.md.tmp"), os.path.join(self.out, "choices.md"))
         return doc
-
-
-def layer_jump(r):
-    """The median K jump over the layer's background: of the bulk K (without the 5 largest
-    particle contributions, where a spinning rattler shows) where the run file has it."""
-    bulk = r.get("k_jump_median_bulk", float("nan"))
-    return bulk if bulk == bulk else r["k_jump_median"]
 
 
 def markdown(doc):
