@@ -59,6 +59,8 @@ if(GOUGE_PYTHON)
     set_tests_properties(reports PROPERTIES LABELS reports TIMEOUT 300)
     add_test(NAME regime COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_regime.py)
     set_tests_properties(regime PROPERTIES LABELS reports TIMEOUT 60)
+    add_test(NAME fidelity COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_fidelity.py)
+    set_tests_properties(fidelity PROPERTIES LABELS reports TIMEOUT 120)
     add_test(NAME paper_study
              COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_paper_study.py)
     set_tests_properties(paper_study PROPERTIES LABELS reports TIMEOUT 300)
