@@ -8,7 +8,8 @@ For every choice of scripts/regimes/choices.json and both pressures (4 and 40 MP
 the choice's scene (shared by the choices that leave the scene alone), at 40 MPa pre-shear 1 L0
 at V = 0.2 unless the choice says no, then shear at the paper's V = 0.004 for --shear t0, by
 `dem run`, one thread a run, --jobs runs at once. Every stage is a file in DIR: an interrupted
-table continues where it stopped. Then each shear's second part (from 1 t0 after its start) is
+table continues where it stopped; another --shear writes its shears and table beside the
+default ones (names ending _<T>t0) and continues the longest shorter shear of a row. Then each shear's second part (from 1 t0 after its start) is
 summarised by reports/regime.py (the one definition of a slip) with error bars from 5 block
 means, with the σn hold and the fraction of a 500/1000/1500 Hz vibration of the outer sheet that
 reaches the roughness layer (scripts/regimes/transmission.py, on the shear's end state), scored
@@ -23,6 +24,7 @@ for a pre-shear and ~1e6 for a consolidation; the full table ~1.5 h on two cores
 import argparse
 import concurrent.futures
 import copy
+import glob
 import hashlib
 import json
 import os
@@ -146,6 +148,9 @@ class Table:
         # on its stress at the cap, as paper.json's campaign does.
         self.consolidate["at_limit"] = "accept_stress"
         self.shear_t0 = a.shear if a.shear else self.scale["shear_t0"]
+        # Another shear length than the scale's own writes its stages and table beside the
+        # default ones, named by it; a longer one continues the longest shorter shear there is.
+        self.tag = "" if self.shear_t0 == self.scale["shear_t0"] else "_%gt0" % self.shear_t0
         self.reused = {}
         for item in a.consolidated or []:
             p, _, path = item.partition("=")
@@ -210,16 +215,31 @@ class Table:
                               self.patch("preshear", choice, pressure, 0.2), "--until", repr(t)],
                              stem + "_preshear.h5", stem + "_preshear.log", choice)
         t_start = self.end_time(start)
+        until = t_start + self.shear_t0
+        out, log = stem + "_shear%s.h5" % self.tag, stem + "_shear%s.log" % self.tag
+        shorter = None if os.path.isfile(out) else self.shorter_shear(stem, until)
+        if shorter:  # a restart continues it bit for bit, its drive and series included
+            return self.run(["--restart", shorter, "--until", repr(until)], out, log,
+                            choice), t_start
         out = self.run(["--restart", start, "--drive",
-                        self.patch("shear", choice, pressure, 0.004),
-                        "--until", repr(t_start + self.shear_t0)],
-                       stem + "_shear.h5", stem + "_shear.log", choice)
+                        self.patch("shear", choice, pressure, 0.004), "--until", repr(until)],
+                       out, log, choice)
         return out, t_start
+
+    def shorter_shear(self, stem, until):
+        """The longest finished shear of this row (another --shear) that ends before `until`."""
+        best, best_end = None, -1.0
+        for path in glob.glob(glob.escape(stem) + "_shear*.h5"):
+            end = self.end_time(path)
+            if end < until - 1e-9 and end > best_end:
+                best, best_end = path, end
+        return best
 
     def transmission(self, choice, pressure, state):
         """What reaches the substrate's roughness layer of a vibration of the outer sheet, per
         frequency, on the shear's end state (scripts/regimes/transmission.py); a stage file."""
-        folder = os.path.join(self.out, "%s_%dMPa_transmission" % (choice["name"], pressure))
+        folder = os.path.join(self.out, "%s_%dMPa_transmission%s" % (choice["name"], pressure,
+                                                                   self.tag))
         path = os.path.join(folder, "transmission.json")
         if not os.path.isfile(path):
             transmission.Measurement(self.dem, state, folder, TRANSMISSION_HZ, 1e-5,
@@ -292,7 +312,7 @@ class Table:
         ax[0].legend(loc="upper right")
         ax[0].set_title(name)
         fig.tight_layout()
-        path = os.path.join(self.out, name + ".png")
+        path = os.path.join(self.out, name + self.tag + ".png")
         fig.savefig(path + ".tmp.png", dpi=90)
         plt.close(fig)
         os.replace(path + ".tmp.png", path)
@@ -335,13 +355,13 @@ class Table:
                                         for p, r in rows.items()}})
         doc = {"scale": self.a.scale, "shear_t0": self.shear_t0, "choices": table,
                "failures": failures}
-        with open(os.path.join(self.out, "choices.json.tmp"), "w") as f:
+        stem = os.path.join(self.out, "choices" + self.tag)
+        with open(stem + ".json.tmp", "w") as f:
             json.dump(doc, f, indent=1)
-        os.replace(os.path.join(self.out, "choices.json.tmp"),
-                   os.path.join(self.out, "choices.json"))
-        with open(os.path.join(self.out, "choices.md.tmp"), "w") as f:
+        os.replace(stem + ".json.tmp", stem + ".json")
+        with open(stem + ".md.tmp", "w") as f:
             f.write(markdown(doc))
-        os.replace(os.path.join(self.out, "choices.md.tmp"), os.path.join(self.out, "choices.md"))
+        os.replace(stem + ".md.tmp", stem + ".md")
         return doc
 
 

@@ -85,6 +85,28 @@ class SmokeTable(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
 
 
+    def test_a_longer_shear_continues_the_shorter_one_and_writes_beside_it(self):
+        import h5py
+        import numpy as np
+        p = subprocess.run([sys.executable, SCRIPT, "--scale", "smoke", "--out", self.out,
+                            "--dem", DEM, "--jobs", "2", "--only", "baseline", "--shear", "0.25"],
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for f in ("choices_0.25t0.json", "choices_0.25t0.md", "baseline_0.25t0.png"):
+            self.assertTrue(os.path.isfile(os.path.join(self.out, f)), f)
+        with open(os.path.join(self.out, "choices.json")) as f:  # the default table is kept
+            self.assertEqual(len(json.load(f)["choices"]), 2)
+        short = os.path.join(self.out, "baseline_40MPa_shear.h5")
+        long = os.path.join(self.out, "baseline_40MPa_shear_0.25t0.h5")
+        with open(os.path.join(self.out, "baseline_40MPa_shear_0.25t0.log")) as f:
+            self.assertIn("--restart " + short, f.readline())  # continued, not sheared anew
+        with h5py.File(short, "r") as a, h5py.File(long, "r") as b:
+            n = len(a["series/time"])
+            for k in ("time", "mu", "kinetic_energy"):  # the shorter run's samples, bit for bit
+                np.testing.assert_array_equal(b["series/" + k][:n], a["series/" + k][:])
+            self.assertAlmostEqual(float(b["series/time"][-1]) - float(a["series/time"][-1]),
+                                   0.1, delta=1e-3)
+
     # scripts/regimes/transmission.py on the baseline shear's end state
     def test_the_driven_sheet_moves_by_the_prescribed_vibration_and_a_slow_one_gets_through(self):
         state = os.path.join(self.out, "baseline_40MPa_shear.h5")
