@@ -9,9 +9,14 @@ value; 1 means "as far as another packing of the same model would be". The seeds
 (each seed against the full model) draw the band a difference must leave to matter.
 """
 
+import json
 import math
+import os
+import subprocess
 
 import numpy as np
+
+COST_SQL = "SELECT SUM(steps*particles) AS ps, SUM(seconds) AS s FROM runs"
 
 
 def _finite(x):
@@ -40,6 +45,49 @@ def cost(run_rows):
     ps = sum(float(r["ps"] or 0) for r in run_rows)
     s = sum(float(r["s"] or 0) for r in run_rows)
     return {"particle_steps": ps, "core_seconds": s}
+
+
+def campaign_output(campaign, *args):
+    """stdout of `campaign ARGS...`; RuntimeError naming the subcommand and its last error line."""
+    r = subprocess.run([campaign] + list(args), capture_output=True, text=True)
+    if r.returncode != 0:
+        last = (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
+        raise RuntimeError("campaign %s: %s" % (" ".join(args[:2]), last))
+    return r.stdout
+
+
+def point(campaign, name, kind, folder, full_folder, seed_folders):
+    """One model of the chart: its cost from its runs table and, unless it is the full model
+    itself, its error against the full model in units of the seed spread."""
+    p = {"name": name, "kind": kind, "folder": folder}
+    p.update(cost(json.loads(campaign_output(campaign, "query", folder, "--sql", COST_SQL,
+                                             "--format", "json"))))
+    if kind == "full":
+        p.update({"error": 0.0, "beyond_spread": 0.0, "cells": 0, "by_measure": {}, "rows": []})
+        return p
+    rows = json.loads(campaign_output(campaign, "compare", full_folder, folder, "--seeds",
+                                      *seed_folders, "--format", "json"))
+    p.update(error(rows))
+    p["rows"] = rows
+    return p
+
+
+def write(points, out, full, failures=()):
+    """OUT/ladder.json (every number and compare row), ladder.md (the table, failures listed
+    under it) and fig_error_vs_cost.png/.svg; each file complete or absent. Returns the table."""
+    os.makedirs(out, exist_ok=True)
+    tmp = os.path.join(out, "ladder.json.tmp")
+    with open(tmp, "w") as f:
+        json.dump({"full": full, "points": points, "failures": list(failures)}, f, indent=1)
+    os.replace(tmp, os.path.join(out, "ladder.json"))
+    table = markdown(points)
+    if failures:
+        table += "\nFailed: " + "; ".join(failures) + "\n"
+    with open(os.path.join(out, "ladder.md.tmp"), "w") as f:
+        f.write(table)
+    os.replace(os.path.join(out, "ladder.md.tmp"), os.path.join(out, "ladder.md"))
+    chart(points, os.path.join(out, "fig_error_vs_cost"))
+    return table
 
 
 def seed_band(points):
@@ -95,5 +143,7 @@ def chart(points, path_base):
         ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig("%s.%s" % (path_base, ext), dpi=120)
+        tmp = "%s.tmp.%s" % (path_base, ext)
+        fig.savefig(tmp, dpi=120, format=ext)
+        os.replace(tmp, "%s.%s" % (path_base, ext))
     plt.close(fig)

@@ -1,6 +1,7 @@
 // campaign: run, resume, inspect and query a study. Thin: parse arguments, call the library, map
 // errors to exit codes (0 ok, 1 run failed, 2 bad input).
 
+#include "app/report_command.hpp"
 #include "app/skin_option.hpp"
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
@@ -279,18 +280,6 @@ int do_compare(const std::string& a, const std::string& b, const std::vector<std
     return 0;
 }
 
-int do_report(const std::string& dir) {
-    db_of(dir);
-    const char* env = std::getenv("GOUGE_REPORTS");
-    const std::string script =
-        std::string(env ? env : GOUGE_SOURCE_DIR "/reports") + "/make_report.py";
-    if (!fs::exists(script)) throw ConfigError(script + ": the report script is missing");
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script + "' '" + dir + "'";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -342,8 +331,16 @@ int main(int argc, char** argv) {
                         "folders of A's study with other seeds: the spread of each median");
     compare->add_option("--format", format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));
-    auto* report = app.add_subcommand("report", "draw the paper's figures into DIR/report");
-    report->add_option("dir", dir, "campaign folder")->required();
+    ReportRequest report_request;
+    auto* report = app.add_subcommand(
+        "report", "draw the paper's figures of DIR into DIR/report; given several folders of one "
+                  "study (the full model first) and --seeds, the fidelity chart: each model's "
+                  "error in the drop table against its cost");
+    report->add_option("dirs", report_request.folders, "campaign folder(s)")->required();
+    report->add_option("--seeds", report_request.seeds,
+                       "the full model's study with other seeds (at least two; fidelity chart)");
+    report->add_option("--out", report_request.out,
+                       "output folder (default DIR/report, or FULL/report/fidelity)");
 
     int code = 0;
     try {
@@ -366,7 +363,7 @@ int main(int argc, char** argv) {
                             std::isnan(pressure) ? std::nullopt : std::optional<double>(pressure),
                             format, sql);
         else if (*report)
-            code = do_report(dir);
+            code = run_report(report_request);
         else if (*compare)
             code = do_compare(dir, dir_b, seeds, format);
     } catch (const CLI::ParseError& e) {

@@ -25,9 +25,6 @@ sys.path.insert(0, os.path.join(ROOT, "scripts", "regimes"))
 import fidelity  # noqa: E402
 from cli import BadInput, guarded  # noqa: E402
 
-COST_SQL = "SELECT SUM(steps*particles) AS ps, SUM(seconds) AS s FROM runs"
-
-
 class Ladder:
     def __init__(self, a):
         self.a = a
@@ -76,13 +73,6 @@ class Ladder:
     def workdir(self, name):
         return os.path.join(self.a.runs, name)
 
-    def campaign(self, *args):
-        r = subprocess.run([self.a.campaign] + list(args), capture_output=True, text=True)
-        if r.returncode != 0:
-            last = (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
-            raise RuntimeError("campaign %s: %s" % (" ".join(args[:2]), last))
-        return r.stdout
-
     def run(self, k, name, file):
         """Runs (or resumes) one campaign; its wall time if it ran uninterrupted from nothing."""
         done = os.path.join(self.workdir(name), "ladder_done.json")
@@ -111,19 +101,6 @@ class Ladder:
                                                    time.time() - t0), flush=True)
         return record
 
-    def point(self, name, kind, record, seeds):
-        p = {"name": name, "kind": kind, "wall_seconds": record.get("wall_seconds")}
-        p.update(fidelity.cost(json.loads(self.campaign(
-            "query", self.workdir(name), "--sql", COST_SQL, "--format", "json"))))
-        if kind == "full":
-            p.update({"error": 0.0, "beyond_spread": 0.0, "cells": 0, "by_measure": {}, "rows": []})
-            return p
-        rows = json.loads(self.campaign("compare", self.workdir(self.models[0][0]),
-                                        self.workdir(name), "--seeds", *seeds, "--format", "json"))
-        p.update(fidelity.error(rows))
-        p["rows"] = rows
-        return p
-
     def build(self):
         """The table; the models that failed to run are left out of it and listed."""
         records, self.failures = {}, []
@@ -146,20 +123,13 @@ class Ladder:
         if len(seeds) < 2:
             raise BadInput("%s: needs at least two seed*.json that ran, for the spread"
                            % self.a.ladder)
-        points = [self.point(n, kind, records[n], seeds) for n, kind in ran]
-        os.makedirs(self.a.out, exist_ok=True)
-        with open(os.path.join(self.a.out, "ladder.json.tmp"), "w") as f:
-            json.dump({"full": self.models[0][1], "points": points, "failures": self.failures},
-                      f, indent=1)
-        os.replace(os.path.join(self.a.out, "ladder.json.tmp"),
-                   os.path.join(self.a.out, "ladder.json"))
-        table = fidelity.markdown(points)
-        if self.failures:
-            table += "\nFailed: " + "; ".join(self.failures) + "\n"
-        with open(os.path.join(self.a.out, "ladder.md"), "w") as f:
-            f.write(table)
-        fidelity.chart(points, os.path.join(self.a.out, "fig_error_vs_cost"))
-        return table
+        points = []
+        for n, kind in ran:
+            p = fidelity.point(self.a.campaign, n, kind, self.workdir(n),
+                               self.workdir(self.models[0][0]), seeds)
+            p["wall_seconds"] = records[n].get("wall_seconds")
+            points.append(p)
+        return fidelity.write(points, self.a.out, self.models[0][1], self.failures)
 
 
 def main(argv=None):

@@ -203,6 +203,57 @@ TEST_F(Campaign, CompareOfAStudyWithItselfGivesZeroDifferencesAndAMissingFolderI
     EXPECT_NE(missing.out.find("not a campaign folder"), std::string::npos) << missing.out;
 }
 
+// `campaign report FULL MODEL... --seeds S2 S3`: the fidelity chart. Two other packing seeds of
+// the smoke study give the spread; a "model" that is the seed-2 folder itself must get exactly
+// seed 2's error, the full model 0. Too few seeds or a missing folder: exit 2 before drawing.
+TEST_F(Campaign, ReportOfSeveralFoldersDrawsTheFidelityChartAgainstTheSeedSpread) {
+    const fs::path dir = *root / "fidelity";
+    std::vector<std::string> seeds;
+    for (int seed : {2, 3}) {
+        json scene = json::parse(
+            std::ifstream(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json"));
+        scene["particles"]["generate"]["seed"] = seed;
+        const fs::path file =
+            smoke_variant(dir, "seed" + std::to_string(seed) + ".json",
+                          {{"name", "smoke_seed" + std::to_string(seed)}, {"scene", scene}});
+        const fs::path work = dir / ("seed" + std::to_string(seed));
+        const CommandResult r = run_command(bin + " run " + file.string() + " --workdir " +
+                                            work.string() + " --threads-per-run 1");
+        ASSERT_EQ(r.exit_code, 0) << r.out;
+        seeds.push_back(work.string());
+    }
+    const std::string full = (*root / "reference").string();
+    const fs::path out = dir / "chart";
+    const CommandResult r = run_command(bin + " report " + full + " " + seeds[0] + " --seeds " +
+                                        seeds[0] + " " + seeds[1] + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    for (const char* f :
+         {"ladder.json", "ladder.md", "fig_error_vs_cost.png", "fig_error_vs_cost.svg"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    const json points = json::parse(std::ifstream(out / "ladder.json"))["points"];
+    ASSERT_EQ(points.size(), 4u);
+    EXPECT_EQ(points[0]["kind"], "full");
+    EXPECT_EQ(points[0]["error"], 0.0);
+    EXPECT_EQ(points[1]["kind"], "seed");
+    EXPECT_EQ(points[3]["kind"], "rung");
+    ASSERT_TRUE(points[1]["error"].is_number()) << points[1].dump();
+    EXPECT_GT(points[1]["error"].get<double>(), 0.0);
+    EXPECT_GT(points[1]["cells"].get<int>(), 0);
+    EXPECT_EQ(points[3]["error"], points[1]["error"]);
+    EXPECT_EQ(points[3]["particle_steps"], points[1]["particle_steps"]);
+    EXPECT_GT(points[0]["particle_steps"].get<double>(), 0.0);
+
+    const CommandResult one_seed =
+        run_command(bin + " report " + full + " " + seeds[0] + " --seeds " + seeds[1]);
+    EXPECT_EQ(one_seed.exit_code, 2);
+    EXPECT_NE(one_seed.out.find("at least two"), std::string::npos) << one_seed.out;
+    const CommandResult missing =
+        run_command(bin + " report " + full + " " + (dir / "nowhere").string() + " --seeds " +
+                    seeds[0] + " " + seeds[1]);
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_NE(missing.out.find("not a campaign folder"), std::string::npos) << missing.out;
+}
+
 TEST_F(Campaign, ThresholdsPerTimeAndOverTheMedianAgainstTheTwinFloor) {
     const CommandResult r =
         run_command(bin + " query " + (*root / "reference").string() + " thresholds --format json");
