@@ -4,6 +4,7 @@ add_library(gouge_orchestrator STATIC
     plan/plan.cpp
     plan/pick_times.cpp
     plan/remaining.cpp
+    plan/preflight.cpp
     measure/measures.cpp
     measure/weakening.cpp
     measure/thresholds.cpp

@@ -17,6 +17,7 @@
 #include "measure/compare.hpp"
 #include "measure/thresholds.hpp"
 #include "plan/plan.hpp"
+#include "plan/preflight.hpp"
 #include "plan/remaining.hpp"
 
 #include <CLI/CLI.hpp>
@@ -91,6 +92,7 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
         farm::mpi_worker_loop(spec, threads > 0 ? threads : 1);
         return 0;
     }
+    plan::check_scenes_load(spec);  // a scene the first run would refuse is bad input, now
     fs::create_directories(layout.dir);
     const int lock = lock_folder(layout);
     (void)lock;

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <sys/file.h>
 #include <thread>
+#include <unistd.h>
 
 using namespace gouge::test;
 namespace fs = std::filesystem;
@@ -603,3 +604,22 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
+
+// A scene its first run would refuse (here a step past the time-step guard) is bad input: exit 2
+// with the guard's message before the folder is made or anything runs, not a failed run.
+TEST(CampaignPreflight, AStepTheGuardRefusesIsBadInputBeforeAnythingRuns) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("gouge-preflight-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    json scene =
+        json::parse(std::ifstream(std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json"));
+    scene["run"]["dt"] = 4e-5;  // 0.9 x sqrt(m/k): past the guard's 0.5
+    const fs::path file = smoke_variant(dir / "spec", "big_dt.json", {{"scene", scene}});
+    const fs::path work = dir / "work";
+    const CommandResult r =
+        run_command(bin + " run " + file.string() + " --workdir " + work.string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("/run/dt = 4e-05: must be <="), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(work)) << "nothing is set up for a study that cannot run";
+    fs::remove_all(dir);
+}

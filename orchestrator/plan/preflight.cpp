@@ -1,0 +1,16 @@
+#include "plan/preflight.hpp"
+
+#include "io/scene_loader.hpp"
+#include "plan/plan.hpp"
+
+namespace gouge::plan {
+
+void check_scenes_load(const campaign::Spec& spec) {
+    for (const double p : spec.pressures_mpa) {
+        const LoadedScene loaded =
+            load_scene(consolidation_scene(spec, p), spec.file, spec.scene_folder);
+        check_time_step(loaded.sim, loaded.dt_safety, spec.file);
+    }
+}
+
+}  // namespace gouge::plan

@@ -1,0 +1,13 @@
+#pragma once
+// Before a campaign sets up its folder or runs anything: each pressure's consolidation scene is
+// built and put through the solver's checks (the scene loader's, the time-step guard), so a scene
+// that the first run would refuse is refused at once, as bad input (ConfigError, exit 2), and not
+// as a failed run.
+
+#include "campaign/spec.hpp"
+
+namespace gouge::plan {
+
+void check_scenes_load(const campaign::Spec& spec);
+
+}  // namespace gouge::plan
