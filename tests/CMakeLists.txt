@@ -68,4 +68,8 @@ if(GOUGE_PYTHON)
              COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_choices.py
                      $<TARGET_FILE:dem>)
     set_tests_properties(regime_choices PROPERTIES LABELS reports TIMEOUT 600)
+    add_test(NAME stability_sweep
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_stability.py
+                     $<TARGET_FILE:dem>)
+    set_tests_properties(stability_sweep PROPERTIES LABELS reports TIMEOUT 300)
 endif()

@@ -117,6 +117,17 @@ def at_pressure(doc, pressure):
     return doc
 
 
+def shear_drive(patch, pressure, velocity):
+    """The drive of a shear from a consolidated state (campaigns/scenes/shear_40MPa.json with
+    `patch` merged): the servos at `pressure` (MPa), the driver's outer sheet at `velocity`."""
+    doc = load_json(os.path.join(ROOT, "campaigns/scenes/shear_40MPa.json"))
+    doc = at_pressure(merge(doc, patch), pressure)
+    for s in doc.get("boundary_sets", []):
+        if s.get("name") == "driver_outer":
+            s["x"]["velocity"] = velocity
+    return doc
+
+
 def load_json(path):
     try:
         with open(path, encoding="utf-8") as f:
@@ -195,11 +206,7 @@ class Table:
                         os.path.join(self.out, key + ".log"), choice), scene
 
     def patch(self, name, choice, pressure, velocity):
-        doc = load_json(os.path.join(ROOT, "campaigns/scenes/shear_40MPa.json"))
-        doc = at_pressure(merge(doc, choice.get("shear", {})), pressure)
-        for s in doc.get("boundary_sets", []):
-            if s.get("name") == "driver_outer":
-                s["x"]["velocity"] = velocity
+        doc = shear_drive(choice.get("shear", {}), pressure, velocity)
         path = os.path.join(self.out, "%s_%dMPa_%s.json" % (choice["name"], pressure, name))
         with open(path, "w") as f:
             json.dump(doc, f, indent=1)
