@@ -92,7 +92,8 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
         farm::mpi_worker_loop(spec, threads > 0 ? threads : 1);
         return 0;
     }
-    plan::check_scenes_load(spec);  // a scene the first run would refuse is bad input, now
+    plan::check_scenes_load(spec,
+                            std::cerr);  // a scene the first run would refuse is bad input, now
     fs::create_directories(layout.dir);
     const int lock = lock_folder(layout);
     (void)lock;

@@ -72,7 +72,7 @@ void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
     if (kind == "consolidate") {
         const json scene = plan::consolidation_scene(spec, job.at("pressure"));
         LoadedScene loaded = load_scene(scene, spec.file, spec.scene_folder);
-        check_time_step(loaded.sim, loaded.dt_safety, spec.file);
+        (void)check_time_step(loaded.sim, loaded.dt_safety, spec.file);  // warned by the preflight
         apply_speed_settings(spec, loaded.sim);
         loaded.sim.prepare();
         req.steps = loaded.steps;

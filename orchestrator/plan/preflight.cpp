@@ -5,11 +5,15 @@
 
 namespace gouge::plan {
 
-void check_scenes_load(const campaign::Spec& spec) {
+void check_scenes_load(const campaign::Spec& spec, std::ostream& log) {
     for (const double p : spec.pressures_mpa) {
         const LoadedScene loaded =
             load_scene(consolidation_scene(spec, p), spec.file, spec.scene_folder);
-        check_time_step(loaded.sim, loaded.dt_safety, spec.file);
+        const std::string warning = check_time_step(loaded.sim, loaded.dt_safety, spec.file);
+        if (!warning.empty()) {
+            log << warning << "\n";
+            return;  // the same step and particles at every pressure: once is enough
+        }
     }
 }
 

@@ -63,7 +63,7 @@ class Sweep:
             json.dump(self.base, f)
         log = os.path.join(self.out, "estimate.log")
         rc, _ = self.dem([path, "--steps", "0"], os.path.join(self.out, "estimate.h5"), log)
-        m = re.search(r"\(critical ([0-9.eE+-]+)\)", open(log).read())
+        m = re.search(r"\(critical ([0-9.eE+-]+)[,)]", open(log).read())
         if not m:
             raise RuntimeError("%s: no critical step in dem's output (exit %d)" % (log, rc))
         return float(m.group(1))

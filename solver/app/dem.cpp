@@ -60,7 +60,10 @@ int run_command(const RunOptions& o) {
         settle = loaded.settle;
         prov = current_provenance(scene);
         origin = o.scene;
-        if (!o.force) check_time_step(sim, loaded.dt_safety, origin);
+        if (!o.force) {
+            const std::string warning = check_time_step(sim, loaded.dt_safety, origin);
+            if (!warning.empty()) std::cerr << warning << "\n";
+        }
     }
     std::int64_t n = scene_steps;
     if (o.steps >= 0) n = o.steps;
@@ -83,9 +86,9 @@ int run_command(const RunOptions& o) {
     std::cerr << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
               << prov.scene_hash << (prov.run_id.empty() ? "" : " run " + prov.run_id) << "\n"
               << "[info] " << sim.p.size() << " particles, " << sim.bonds.size() << " bonds, dt "
-              << sim.dt << " (critical " << est.critical_dt << "), " << n
-              << (settle ? " steps at most" : " steps") << " from t=" << sim.time() << ", "
-              << omp_get_max_threads() << " threads\n";
+              << sim.dt << " (critical " << est.critical_dt << ", estimate " << est.estimate_dt
+              << "), " << n << (settle ? " steps at most" : " steps") << " from t=" << sim.time()
+              << ", " << omp_get_max_threads() << " threads\n";
     RunRequest req;
     req.steps = n;
     req.out = o.out;

@@ -8,18 +8,42 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace gouge {
 
 StabilityEstimate Simulation::stability() const {
     StabilityEstimate est;
     est.critical_dt = std::numeric_limits<double>::infinity();
+    est.estimate_dt = std::numeric_limits<double>::infinity();
     const double rmax = p.size() > 0 ? p.radius.maxCoeff() : 0.0;
+    std::vector<int> bond_count(static_cast<size_t>(p.size()), 0);
+    for (Index b = 0; b < bonds.size(); ++b) {
+        ++bond_count[static_cast<size_t>(bonds.i[b])];
+        ++bond_count[static_cast<size_t>(bonds.j[b])];
+    }
     for (Index i = 0; i < p.size(); ++i) {
         const double k = ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds);
         if (k <= 0.0) continue;
         const double t = std::sqrt(p.mass[i] / k);
-        if (t < est.critical_dt) est = {t, p.id[i], p.mass[i], k};
+        if (t < est.critical_dt) {
+            est.critical_dt = t;
+            est.particle = p.id[i];
+            est.mass = p.mass[i];
+            est.stiffness = k;
+        }
+        if (p.inv_mass[i] == 0.0) continue;
+        const int z = std::max(nominal_coordination, bond_count[static_cast<size_t>(i)]);
+        const bool spins = p.inv_inertia[i] > 0.0;
+        const double rotation =
+            spins ? 1.0 + p.mass[i] * p.radius[i] * p.radius[i] * p.inv_inertia[i] : 1.0;
+        const double e = 2.0 / std::sqrt(z * k * rotation / p.mass[i]);
+        if (e < est.estimate_dt) {
+            est.estimate_dt = e;
+            est.estimate_particle = p.id[i];
+            est.coordination = z;
+            est.rotates = spins;
+        }
     }
     return est;
 }

@@ -20,11 +20,23 @@
 
 namespace gouge {
 
+// Two time scales of a scene. `critical_dt`, the single-contact sqrt(m/k) of the lightest, stiffest
+// particle, is the scale the scene's dt_safety multiplies. `estimate_dt` is where an explicit
+// integrator (limit dt < 2/omega) could fail by the bound omega^2 = Z k / m for a particle held by
+// Z springs of stiffness k, times 1 + m r^2 / I = 3.5 for a particle that rotates (its spin
+// against its contacts' tangential springs), with Z the larger of a dense packing's coordination
+// (nominal_coordination) and the particle's bond count. Prescribed particles are left out of it.
+// It is a pessimistic bound: docs/fidelity.md, "Stability", measures where runs really fail.
 struct StabilityEstimate {
     double critical_dt = 0.0;  // min over particles of sqrt(m / k_max)
     Id particle = -1;          // where it is reached
     double mass = 0.0, stiffness = 0.0;
+    double estimate_dt = 0.0;  // min over free particles of 2 / omega (above)
+    Id estimate_particle = -1;
+    int coordination = 0;  // the Z used there
+    bool rotates = false;  // whether the rotation factor applied there
 };
+inline constexpr int nominal_coordination = 6;
 
 class Simulation {
 public:

@@ -361,7 +361,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     return out;
 }
 
-void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin) {
+std::string check_time_step(const Simulation& sim, double dt_safety, const std::string& origin) {
     const StabilityEstimate est = sim.stability();
     if (std::isfinite(est.critical_dt) && sim.dt < min_dt_fraction * est.critical_dt) {
         std::ostringstream msg;
@@ -370,7 +370,17 @@ void check_time_step(const Simulation& sim, double dt_safety, const std::string&
             << " (nothing would move in any run of sane length); pass --force to run anyway";
         throw ConfigError(msg.str());
     }
-    if (!(sim.dt > dt_safety * est.critical_dt)) return;
+    if (!(sim.dt > dt_safety * est.critical_dt)) {
+        if (!(sim.dt > est.estimate_dt)) return "";
+        std::ostringstream warn;
+        warn << "[warn] " << origin << ": /run/dt = " << sim.dt << " is above " << est.estimate_dt
+             << ", the bound 2/omega for particle id " << est.estimate_particle << " held by "
+             << est.coordination << " springs" << (est.rotates ? " and spinning" : "")
+             << " (within the guard's " << dt_safety
+             << " x sqrt(m/k) = " << dt_safety * est.critical_dt
+             << "; docs/fidelity.md, Stability: where runs really fail); watch the energy";
+        return warn.str();
+    }
     std::ostringstream msg;
     msg << origin << ": /run/dt = " << sim.dt << ": must be <= " << dt_safety * est.critical_dt
         << " (dt_safety " << dt_safety << " x critical step " << est.critical_dt

@@ -34,6 +34,8 @@ LoadedScene load_scene(const nlohmann::json& doc, const std::string& origin,
 // Refuses a dt above the safety fraction of the critical step (ConfigError naming the particle),
 // or below min_dt_fraction of it.
 inline constexpr double min_dt_fraction = 1e-6;
-void check_time_step(const Simulation& sim, double dt_safety, const std::string& origin);
+// Returns a one-line warning (empty if none) when dt is past the pessimistic estimate
+// (StabilityEstimate::estimate_dt) but within what the guard accepts.
+std::string check_time_step(const Simulation& sim, double dt_safety, const std::string& origin);
 
 }  // namespace gouge

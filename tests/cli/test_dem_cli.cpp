@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -396,3 +397,32 @@ TEST_F(DemCli, HelpAndUsageErrors) {
 }
 
 }  // namespace
+
+// The pessimistic estimate beside the single-contact sqrt(m/k): a free gouge sphere that spins,
+// held by the nominal 6 contacts, gives 2 / sqrt(6 x 3.5) = 0.4364 of it. A step past the
+// estimate but within the guard runs with one warning; below the estimate, no warning.
+TEST_F(DemCli, TheEstimateCountsSpinAndCoordination_AndAStepPastItIsWarnedNotRefused) {
+    json s = small_scene();
+    s["run"]["steps"] = 20;
+    CommandResult r =
+        run_command(dem + " run " + scene_file(s) + " --out " + (dir / "a.h5").string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const size_t at = r.out.find("(critical ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const double critical = std::stod(r.out.substr(at + 10));
+    const size_t e = r.out.find("estimate ", at);
+    ASSERT_NE(e, std::string::npos) << r.out;
+    const double estimate = std::stod(r.out.substr(e + 9));
+    EXPECT_NEAR(estimate / critical, 2.0 / std::sqrt(21.0), 1e-5);
+    EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << "the paper's dt is below both";
+
+    s["run"]["dt"] = 0.47 * critical;  // past the estimate (0.436), within the guard (0.5)
+    r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "b.h5").string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("[warn]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("held by 6 springs and spinning"), std::string::npos) << r.out;
+    s["run"]["dt"] = 0.42 * critical;
+    r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "c.h5").string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << r.out;
+}

@@ -34,7 +34,7 @@ void scene_json(const std::uint8_t* data, std::size_t size) {
     without_generation(doc);
     try {
         LoadedScene s = load_scene(doc, "fuzz.json", "/nonexistent");
-        check_time_step(s.sim, s.dt_safety, "fuzz.json");
+        (void)check_time_step(s.sim, s.dt_safety, "fuzz.json");
     } catch (const ConfigError&) {
     } catch (const IoError&) {
     }
