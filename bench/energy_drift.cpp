@@ -93,8 +93,10 @@ int main(int argc, char** argv) {
                         break;
                     }
                 }
-            } catch (const NumericalError&) {
+            } catch (const NumericalError& e) {
                 stable = false;
+                std::fprintf(stderr, "[info] %s at dt/sqrt(m/k) = %.3g: %s\n",
+                             integrator_name(integ).c_str(), dt / t_crit, e.what());
             }
             const double sec =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

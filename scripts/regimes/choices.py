@@ -175,7 +175,7 @@ class Table:
 
     def run(self, args, out, log, choice):
         """One `dem run`, unless its output exists (then the stage is done). A choice with
-        "force": true runs past dem's time-step guard (dt_safety 0.5 of sqrt(m/k))."""
+        "force": true runs past dem's time-step guard (dt_safety 0.75 of sqrt(m/k) by default)."""
         if os.path.isfile(out):
             return out
         cmd = [self.dem, "run"] + args + ["--out", out, "--threads", "1"] + \

@@ -31,6 +31,7 @@ PAPER_DT = 1.5e-5
 INTEGRATORS = ("symplectic_euler", "velocity_verlet")
 FACTORS = (0.5, 0.7, 0.9, 1.0, 1.1, 1.2, 1.3, 1.5)
 GROWTH = 10.0
+GUARD = 0.75  # dem's default dt_safety (solver/io/scene_loader.hpp, default_dt_safety)
 SCALES = {"paper": "campaigns/paper.json", "smoke": "campaigns/smoke.json"}
 
 
@@ -57,16 +58,19 @@ class Sweep:
         return rc, lines[-1] if lines else ""
 
     def critical(self):
-        """dem's single-contact estimate for this scene (a zero-step run prints it)."""
+        """dem's single-contact sqrt(m/k) and its spin-and-coordination estimate for this scene
+        (a zero-step run prints both)."""
         path = os.path.join(self.out, "estimate.json")
         with open(path, "w") as f:
             json.dump(self.base, f)
         log = os.path.join(self.out, "estimate.log")
         rc, _ = self.dem([path, "--steps", "0"], os.path.join(self.out, "estimate.h5"), log)
-        m = re.search(r"\(critical ([0-9.eE+-]+)[,)]", open(log).read())
+        text = open(log).read()
+        m = re.search(r"\(critical ([0-9.eE+-]+)[,)]", text)
         if not m:
             raise RuntimeError("%s: no critical step in dem's output (exit %d)" % (log, rc))
-        return float(m.group(1))
+        e = re.search(r"estimate ([0-9.eE+-]+)\)", text)
+        return float(m.group(1)), float(e.group(1)) if e else None
 
     def trial(self, integrator, dt):
         stem = os.path.join(self.out, "%s_dt%.4g" % (integrator, dt))
@@ -123,7 +127,7 @@ class Sweep:
                 "finite": bool(np.all(np.isfinite(k)))}
 
     def build(self):
-        crit = self.critical()
+        crit, estimate = self.critical()
         rows = []
         for integrator in INTEGRATORS:
             ref, failures = None, 0
@@ -143,7 +147,8 @@ class Sweep:
                 failures = failures + 1 if r["failed"] else 0
                 if failures >= 2:
                     break
-        doc = {"critical_single_contact": crit, "paper_dt": PAPER_DT, "growth": GROWTH,
+        doc = {"critical_single_contact": crit, "estimate": estimate, "guard": GUARD * crit,
+               "paper_dt": PAPER_DT, "growth": GROWTH,
                "consolidation_t0": self.a.consolidation, "shear_t0": self.a.shear, "rows": rows, "limits": limits(rows)}
         with open(os.path.join(self.out, "stability.json"), "w") as f:
             json.dump(doc, f, indent=1)
@@ -181,8 +186,10 @@ def markdown(doc):
         lines.append("| %s | %.4g | %.2f | %s | %s | %s |" % (
             r["integrator"], r["dt"], r["dt"] / crit, outcome, k, g))
     lines.append("")
-    lines.append("single-contact estimate sqrt(m/k) = %.4g; a failure: a blow-up, or K median > "
-                 "%g x the paper step's" % (crit, doc["growth"]))
+    lines.append("single-contact sqrt(m/k) = %.4g; dem's spin-and-coordination estimate %s; the "
+                 "guard refuses past %.4g; a failure: a blow-up, or K median > %g x the paper "
+                 "step's" % (crit, "%.4g" % doc["estimate"] if doc.get("estimate") else "n/a",
+                             doc["guard"], doc["growth"]))
     return "\n".join(lines) + "\n"
 
 
@@ -197,8 +204,18 @@ def chart(doc, base):
         for r in rows:
             ax.plot(r["dt"] / crit, k, "x" if r["failed"] else "o",
                     color="tab:red" if r["failed"] else "tab:green", ms=9)
-    ax.axvline(doc["paper_dt"] / crit, color="k", ls=":", lw=1)
-    ax.annotate("paper dt", (doc["paper_dt"] / crit, 1.3), fontsize=8)
+    lines = [(doc["paper_dt"], "paper dt", "k")]
+    if doc.get("estimate"):
+        lines.append((doc["estimate"], "estimate (warns past)", "tab:orange"))
+    lines.append((doc["guard"], "guard (refuses past)", "tab:red"))
+    for x, label, color in lines:
+        ax.axvline(x / crit, color=color, ls=":", lw=1)
+        ax.annotate(label, (x / crit, 1.3), fontsize=8, rotation=90, va="top", color=color,
+                    xytext=(2, 0), textcoords="offset points")
+    for r in doc["rows"]:
+        if r.get("k_growth") is not None:
+            ax.annotate("K x%.1f" % r["k_growth"], (r["dt"] / crit, INTEGRATORS.index(
+                r["integrator"])), fontsize=7, xytext=(-10, -16), textcoords="offset points")
     ax.set_yticks(range(len(INTEGRATORS)), INTEGRATORS)
     ax.set_ylim(-0.5, len(INTEGRATORS) - 0.5 + 0.5)
     ax.set_xlabel("dt / sqrt(m/k) of the stiffest, lightest particle (dem's single-contact estimate)")

@@ -243,7 +243,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         if (auto i = integrator_from_name(integ)) sim.integrator = *i;
         sim.sample_every = r.integer(run, "/run", "sample_every", 100, 1);
         sim.skin = r.number(run, "/run", "skin", 0.1, positive("L0"));
-        out.dt_safety = r.number(run, "/run", "dt_safety", 0.5, in_range(1e-3, 2.0));
+        out.dt_safety = r.number(run, "/run", "dt_safety", default_dt_safety, in_range(1e-3, 2.0));
         if (run.contains("steps") && run.contains("until"))
             r.error("/run", "give either steps or until, not both");
         if (run.contains("until")) {

@@ -13,12 +13,18 @@
 
 namespace gouge {
 
+// The guard refuses dt > dt_safety x sqrt(m/k) by default at 0.75: on the paper scene both
+// integrators blow up at 1.3 and run at 1.2, and symplectic Euler heats the layer from 0.9
+// (docs/fidelity.md, "Stability"); the paper's step is 0.34. Past StabilityEstimate::estimate_dt
+// (0.55 there) it warns.
+inline constexpr double default_dt_safety = 0.75;
+
 struct LoadedScene {
     Simulation sim;
-    nlohmann::json scene;              // the scene as given (particles inlined), kept in run files
-    std::int64_t steps = 0;            // steps the scene asks for (run.steps or run.until)
-    double dt_safety = 0.5;            // refuse dt > dt_safety * critical dt unless forced
-    std::optional<SettleRule> settle;  // run.settle: stop once consolidated
+    nlohmann::json scene;    // the scene as given (particles inlined), kept in run files
+    std::int64_t steps = 0;  // steps the scene asks for (run.steps or run.until)
+    double dt_safety = default_dt_safety;  // refuse dt > dt_safety * critical dt unless forced
+    std::optional<SettleRule> settle;      // run.settle: stop once consolidated
 };
 
 struct LoadOptions {

@@ -416,7 +416,7 @@ TEST_F(DemCli, TheEstimateCountsSpinAndCoordination_AndAStepPastItIsWarnedNotRef
     EXPECT_NEAR(estimate / critical, 2.0 / std::sqrt(21.0), 1e-5);
     EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << "the paper's dt is below both";
 
-    s["run"]["dt"] = 0.47 * critical;  // past the estimate (0.436), within the guard (0.5)
+    s["run"]["dt"] = 0.47 * critical;  // past the estimate (0.436), within the guard (0.75)
     r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "b.h5").string());
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("[warn]"), std::string::npos) << r.out;
@@ -425,4 +425,12 @@ TEST_F(DemCli, TheEstimateCountsSpinAndCoordination_AndAStepPastItIsWarnedNotRef
     r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "c.h5").string());
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << r.out;
+    s["run"]["dt"] = 0.74 * critical;  // the guard's default edge: 0.75
+    EXPECT_EQ(run_command(dem + " run " + scene_file(s) + " --out " + (dir / "d.h5").string())
+                  .exit_code,
+              0);
+    s["run"]["dt"] = 0.76 * critical;
+    r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "e.h5").string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("dt_safety 0.75"), std::string::npos) << r.out;
 }
