@@ -426,9 +426,9 @@ TEST_F(DemCli, TheEstimateCountsSpinAndCoordination_AndAStepPastItIsWarnedNotRef
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << r.out;
     s["run"]["dt"] = 0.74 * critical;  // the guard's default edge: 0.75
-    EXPECT_EQ(run_command(dem + " run " + scene_file(s) + " --out " + (dir / "d.h5").string())
-                  .exit_code,
-              0);
+    EXPECT_EQ(
+        run_command(dem + " run " + scene_file(s) + " --out " + (dir / "d.h5").string()).exit_code,
+        0);
     s["run"]["dt"] = 0.76 * critical;
     r = run_command(dem + " run " + scene_file(s) + " --out " + (dir / "e.h5").string());
     EXPECT_EQ(r.exit_code, 2) << r.out;
