@@ -141,9 +141,9 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     out.scene = doc;
     Simulation& sim = out.sim;
     if (!r.object(doc, "",
-                  {"particles", "density", "mass", "box", "walls", "stiffness_scaling", "materials",
-                   "bonds", "damping", "local_damping", "boundary_sets", "observe", "run",
-                   "description"}))
+                  {"particles", "density", "mass", "gouge_rotation", "box", "walls",
+                   "stiffness_scaling", "materials", "bonds", "damping", "local_damping",
+                   "boundary_sets", "observe", "run", "description"}))
         r.finish();
 
     read_particles(r, doc, folder, options, sim.p);
@@ -154,6 +154,14 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         set_mass_r_cubed(p, density);
     else
         set_mass_from_density(p, density);
+    // A model without the gouge's spin (the fidelity ladder's rung): torques are still summed,
+    // but no gouge sphere turns (blocks never do); a spin given in the particle file is dropped.
+    if (!r.boolean(doc, "", "gouge_rotation", true))
+        for (Index i = 0; i < p.size(); ++i)
+            if (p.group[i].kind == Kind::gouge) {
+                p.inv_inertia[i] = 0.0;
+                p.w.col(i).setZero();
+            }
 
     // Box and walls.
     const json box = doc.value("box", json::object());

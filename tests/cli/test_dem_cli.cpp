@@ -434,3 +434,29 @@ TEST_F(DemCli, TheEstimateCountsSpinAndCoordination_AndAStepPastItIsWarnedNotRef
     EXPECT_EQ(r.exit_code, 2) << r.out;
     EXPECT_NE(r.out.find("dt_safety 0.75"), std::string::npos) << r.out;
 }
+
+// "gouge_rotation": false. The small scene's spheres (apart, so only their own spin moves them)
+// with the first one spinning: by default it keeps its spin; without gouge rotation the given
+// spin is dropped and every spin stays exactly 0, through a restart too.
+TEST_F(DemCli, WithoutGougeRotationNoSphereTurns) {
+    json s = small_scene();
+    s["particles"]["inline"][0][11] = 50.0;  // w_z of sphere 1
+    s["run"]["steps"] = 2000;
+    const std::string spun = (dir / "spun.h5").string();
+    ASSERT_EQ(run_command(dem + " run " + scene_file(s) + " --out " + spun).exit_code, 0);
+    EXPECT_DOUBLE_EQ(gouge::read_run_file(spun).sim.p.w.cwiseAbs().maxCoeff(), 50.0);
+    s["gouge_rotation"] = false;
+    const std::string still = (dir / "still.h5").string();
+    ASSERT_EQ(
+        run_command(dem + " run " + scene_file(s, "still.json") + " --out " + still).exit_code, 0);
+    EXPECT_EQ(gouge::read_run_file(still).sim.p.w.cwiseAbs().maxCoeff(), 0.0);
+    const std::string more = (dir / "more.h5").string();
+    ASSERT_EQ(run_command(dem + " run --restart " + still + " --steps 200 --out " + more).exit_code,
+              0);
+    EXPECT_EQ(gouge::read_run_file(more).sim.p.w.cwiseAbs().maxCoeff(), 0.0);
+    s["gouge_rotation"] = "no";
+    const CommandResult bad = run_command(dem + " run " + scene_file(s, "bad.json") + " --out " +
+                                          (dir / "bad.h5").string());
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.out.find("/gouge_rotation"), std::string::npos) << bad.out;
+}
