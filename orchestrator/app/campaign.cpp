@@ -1,6 +1,7 @@
 // campaign: run, resume, inspect and query a study. Thin: parse arguments, call the library, map
 // errors to exit codes (0 ok, 1 run failed, 2 bad input).
 
+#include "app/campaign_folder.hpp"
 #include "app/report_command.hpp"
 #include "app/skin_option.hpp"
 #include "campaign/spec.hpp"
@@ -92,8 +93,8 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
         farm::mpi_worker_loop(spec, threads > 0 ? threads : 1);
         return 0;
     }
-    plan::check_scenes_load(spec,
-                            std::cerr);  // a scene the first run would refuse is bad input, now
+    // A scene the first run would refuse is bad input now, before the folder is set up.
+    plan::check_scenes_load(spec, std::cerr);
     fs::create_directories(layout.dir);
     const int lock = lock_folder(layout);
     (void)lock;
@@ -147,16 +148,6 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
                   << "(every perturbed run sheared from the start) needs " << o.naive_particle_steps
                   << ": " << o.naive_particle_steps / o.particle_steps << "x more\n";
     return o.failed > 0 || o.blocked > 0 ? 1 : 0;
-}
-
-std::string db_of(const std::string& dir) {
-    const std::string path = dir + "/campaign.db";
-    if (!fs::exists(path))
-        throw ConfigError(dir +
-                          ": not a campaign folder (no campaign.db); run `campaign run FILE "
-                          "--workdir " +
-                          dir + "` first");
-    return path;
 }
 
 // "1 h 52 min", "14 min", "40 s".

@@ -1,5 +1,6 @@
 #include "app/report_command.hpp"
 
+#include "app/campaign_folder.hpp"
 #include "core/errors.hpp"
 
 #include <cerrno>
@@ -40,19 +41,11 @@ int spawn(const std::vector<std::string>& argv) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
-void require_campaign_folder(const std::string& dir) {
-    if (!fs::exists(dir + "/campaign.db"))
-        throw ConfigError(dir +
-                          ": not a campaign folder (no campaign.db); run `campaign run FILE "
-                          "--workdir " +
-                          dir + "` first");
-}
-
 }  // namespace
 
 int run_report(const ReportRequest& r) {
-    for (const std::string& d : r.folders) require_campaign_folder(d);
-    for (const std::string& d : r.seeds) require_campaign_folder(d);
+    for (const std::string& d : r.folders) db_of(d);
+    for (const std::string& d : r.seeds) db_of(d);
     const bool fidelity = r.folders.size() > 1 || !r.seeds.empty();
     if (fidelity && r.seeds.size() < 2)
         throw ConfigError("--seeds: the fidelity chart of several folders needs at least two "

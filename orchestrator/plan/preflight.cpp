@@ -6,14 +6,13 @@
 namespace gouge::plan {
 
 void check_scenes_load(const campaign::Spec& spec, std::ostream& log) {
+    bool warned = false;  // the same step and particles at every pressure: warn once
     for (const double p : spec.pressures_mpa) {
         const LoadedScene loaded =
             load_scene(consolidation_scene(spec, p), spec.file, spec.scene_folder);
         const std::string warning = check_time_step(loaded.sim, loaded.dt_safety, spec.file);
-        if (!warning.empty()) {
-            log << warning << "\n";
-            return;  // the same step and particles at every pressure: once is enough
-        }
+        if (!warning.empty() && !warned) log << warning << "\n";
+        warned = warned || !warning.empty();
     }
 }
 
