@@ -38,6 +38,17 @@ Vec3 BoundarySet::mean_position(const Particles& p) const {
     return members.empty() ? s : Vec3(s / static_cast<double>(members.size()));
 }
 
+std::vector<std::int32_t> rigid_bodies(const std::vector<BoundarySet>& sets, Index particle_count) {
+    std::vector<std::int32_t> body;
+    for (size_t s = 0; s < sets.size(); ++s) {
+        if (sets[s].internal_forces) continue;
+        if (body.empty()) body.assign(static_cast<size_t>(particle_count), 0);
+        for (Index i : sets[s].members)
+            body[static_cast<size_t>(i)] = static_cast<std::int32_t>(s + 1);
+    }
+    return body;
+}
+
 void attach(BoundarySet& set, Particles& p) {
     std::sort(set.members.begin(), set.members.end());
     set.x0.resize(3, static_cast<Index>(set.members.size()));

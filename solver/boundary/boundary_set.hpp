@@ -13,6 +13,7 @@
 #include "boundary/drive.hpp"
 #include "core/particles.hpp"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ struct BoundarySet {
     std::vector<Index> members;  // ascending array positions
     Mat3X x0;                    // reference positions of the members
     AxisMotion axis[3];
+    // false: the pairs and bonds between members are left out. The members move as one, so those
+    // forces could only cancel in the set's total: a block made one rigid body costs only its
+    // contacts with the rest.
+    bool internal_forces = true;
 
     Vec3 offset(double t) const;
     Vec3 velocity(double t) const;
@@ -47,6 +52,10 @@ struct BoundarySet {
     Vec3 total_force(const Particles& p) const;
     Vec3 mean_position(const Particles& p) const;
 };
+
+// Per particle: 1 + the index of its set when that set leaves out its internal forces, else 0.
+// Empty when no set does.
+std::vector<std::int32_t> rigid_bodies(const std::vector<BoundarySet>& sets, Index particle_count);
 
 // Makes the members prescribed (inv_mass = inv_inertia = 0) and records their reference positions.
 void attach(BoundarySet& set, Particles& p);

@@ -32,6 +32,25 @@ void Bonds::index(Index particle_count) {
     }
 }
 
+void Bonds::drop_within(const std::vector<std::int32_t>& body, Index particle_count) {
+    if (body.empty()) return;
+    Index kept = 0;
+    for (Index b = 0; b < size(); ++b) {
+        const std::int32_t bi = body[static_cast<size_t>(i[b])];
+        if (bi != 0 && bi == body[static_cast<size_t>(j[b])]) continue;
+        i[kept] = i[b];
+        j[kept] = j[b];
+        r0[kept] = r0[b];
+        shift_x[kept] = shift_x[b];
+        ++kept;
+    }
+    i.resize(kept);
+    j.resize(kept);
+    r0.resize(kept);
+    shift_x.resize(kept);
+    index(particle_count);
+}
+
 PairExclusions Bonds::exclusions(Index particle_count) const {
     PairExclusions ex;
     ex.start.assign(particle_count + 1, 0);

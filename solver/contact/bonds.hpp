@@ -24,6 +24,9 @@ struct Bonds {
     void add(Index a, Index b, double length, double shift);
     // Rebuilds by_particle_* after bonds were added.
     void index(Index particle_count);
+    // Removes the bonds whose two ends lie in one rigid body (`body` as rigid_bodies() gives it;
+    // empty: none) and re-indexes.
+    void drop_within(const std::vector<std::int32_t>& body, Index particle_count);
     // Bonded pairs, which the pair list must leave out.
     PairExclusions exclusions(Index particle_count) const;
 };

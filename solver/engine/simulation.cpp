@@ -23,6 +23,7 @@ StabilityEstimate Simulation::stability() const {
         ++bond_count[static_cast<size_t>(bonds.j[b])];
     }
     for (Index i = 0; i < p.size(); ++i) {
+        if (p.inv_mass[i] == 0.0) continue;  // a prescribed particle cannot go unstable
         const double k = ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds);
         if (k <= 0.0) continue;
         const double t = std::sqrt(p.mass[i] / k);
@@ -32,7 +33,6 @@ StabilityEstimate Simulation::stability() const {
             est.mass = p.mass[i];
             est.stiffness = k;
         }
-        if (p.inv_mass[i] == 0.0) continue;
         const int z = std::max(nominal_coordination, bond_count[static_cast<size_t>(i)]);
         const bool spins = p.inv_inertia[i] > 0.0;
         const double rotation =
@@ -57,7 +57,10 @@ int Simulation::set_index(const std::string& name) const {
 void Simulation::prepare(const Mat3X* x_at_build) {
     const double t = time();
     for (const BoundarySet& s : sets) place(s, p, t);
+    const std::vector<std::int32_t> body = rigid_bodies(sets, p.size());
+    bonds.drop_within(body, p.size());
     exclusions = bonds.exclusions(p.size());
+    exclusions.body = body;
     PairList fresh;
     build_pair_list(p, x_at_build ? *x_at_build : p.x, box, skin, exclusions, pairs, fresh);
     pairs = std::move(fresh);

@@ -62,7 +62,8 @@ public:
 
     StabilityEstimate stability() const;
     // Builds the pair list (from `x_at_build` if given, for an exact restart), places the boundary
-    // sets and, for velocity Verlet on a fresh start, evaluates the initial forces.
+    // sets and, for velocity Verlet on a fresh start, evaluates the initial forces. Bonds within a
+    // set without internal forces are removed here.
     void prepare(const Mat3X* x_at_build = nullptr);
     // Advances `steps` steps. Throws NumericalError on blow-up (the state is then not valid).
     void advance(std::int64_t steps,
@@ -77,7 +78,7 @@ public:
     void set_skin(double s);
 
 private:
-    PairExclusions exclusions;  // bonded pairs, computed once in prepare()
+    PairExclusions exclusions;  // bonded pairs and rigid bodies, computed once in prepare()
     void sample();
     void sample_final_state();
     bool dense(double t) const;

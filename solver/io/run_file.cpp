@@ -210,6 +210,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
             const std::string g = "/boundary/" + std::to_string(s);
             h5::make_group(f, g);
             h5::attr(f, g, "name", bs.name);
+            h5::attr(f, g, "internal_forces", static_cast<std::int64_t>(bs.internal_forces));
             std::vector<Id> ids;
             for (Index i : bs.members) ids.push_back(p.id[i]);
             h5::write(f, g + "/members", ids.data(), ids.size());
@@ -409,6 +410,9 @@ RestoredRun read_run_file(const std::string& path) {
         const std::string g = "/boundary/" + std::to_string(s);
         BoundarySet bs;
         bs.name = set_names[s].get<std::string>();
+        // (absent from files written before sets could leave their internal forces out)
+        bs.internal_forces =
+            !h5::has_attr(f, g, "internal_forces") || h5::attr_int64(f, g, "internal_forces") != 0;
         for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
         mat((g + "/x0").c_str(), bs.x0, static_cast<Index>(bs.members.size()));
         const auto motion = h5::read_double(f, g + "/motion");

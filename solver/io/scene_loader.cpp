@@ -291,9 +291,10 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "select", "x", "y", "z"})) continue;
+        if (!r.object(s, sp, {"name", "select", "x", "y", "z", "internal_forces"})) continue;
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
+        bs.internal_forces = r.boolean(s, sp, "internal_forces", true);
         if (sim.set_index(bs.name) >= 0)
             r.error(sp + "/name", s.value("name", json()), "must be unique");
         const json sel = s.value("select", json::object());

@@ -10,6 +10,9 @@
 namespace gouge {
 
 bool PairExclusions::excluded(Index i, Index j) const {
+    if (!body.empty() && body[static_cast<size_t>(i)] != 0 &&
+        body[static_cast<size_t>(i)] == body[static_cast<size_t>(j)])
+        return true;
     if (start.empty()) return false;
     const auto b = partner.begin() + start[i];
     const auto e = partner.begin() + start[i + 1];

@@ -39,10 +39,12 @@ struct PairList {
     Index owner_end(Index i) const { return start[i + 1]; }
 };
 
-// Which pairs the list leaves out (bonded pairs: the bond carries their force).
+// Which pairs the list leaves out: bonded pairs (the bond carries their force) and pairs within
+// one rigid body (a boundary set without internal forces).
 struct PairExclusions {
-    std::vector<Index> start;    // CSR by particle
-    std::vector<Index> partner;  // ascending within each particle
+    std::vector<Index> start;        // CSR by particle
+    std::vector<Index> partner;      // ascending within each particle
+    std::vector<std::int32_t> body;  // per particle, 0 or its rigid body (empty: none)
     bool excluded(Index i, Index j) const;
 };
 
