@@ -34,6 +34,39 @@ struct Document {
     std::string folder;
 };
 
+// The scene file at `where`'s /scene (relative to `folder`), or a ConfigError naming it.
+fs::path existing_scene_file(const json& name, const fs::path& folder, const std::string& where) {
+    fs::path sp(name.get<std::string>());
+    if (sp.is_relative()) sp = folder / sp;
+    std::error_code ec;
+    if (!fs::exists(sp, ec))
+        throw ConfigError(where + ": /scene = " + name.dump() +
+                          ": must name an existing scene file (" + sp.string() + ")");
+    return sp;
+}
+
+// A scene written as {"base": FILE, ...}: the scene FILE (relative to the campaign file) with the
+// other keys merged in as a JSON merge patch, so that a campaign states its changes to a shared
+// scene (e.g. a protocol's two keys) instead of copying it. Inlined here; the document's folder
+// becomes the scene file's. False when the scene has no base.
+bool inline_scene_base(Document& d, const std::string& origin) {
+    if (!d.doc.is_object() || !d.doc.contains("scene") || !d.doc["scene"].is_object() ||
+        !d.doc["scene"].contains("base"))
+        return false;
+    json patch = d.doc["scene"];
+    const json name = patch.at("base");
+    if (!name.is_string() || name.get<std::string>().empty())
+        throw ConfigError(origin + ": /scene/base = " + name.dump() +
+                          ": must name a scene file (relative to the campaign file)");
+    const fs::path sp = existing_scene_file(name, d.folder, origin);
+    patch.erase("base");
+    json scene = read_scene_file(sp);
+    scene.merge_patch(patch);
+    d.doc["scene"] = scene;
+    d.folder = sp.parent_path().string();
+    return true;
+}
+
 // The campaign file at `path`, its base resolved. {"base": FILE, ...} is the campaign FILE
 // (relative to this one) with the other keys merged in as a JSON merge patch (RFC 7386: objects
 // merge key by key, anything else replaces, null removes). The base's scene is inlined first, so
@@ -41,10 +74,12 @@ struct Document {
 Document load_campaign(const std::string& path, int depth) {
     std::error_code ec;  // a name the system cannot even look up (too long) is missing too
     if (!fs::exists(path, ec)) throw ConfigError(path + ": no such campaign file");
-    json doc = read_json_file(path);
-    const fs::path folder = fs::path(path).parent_path();
-    if (!doc.is_object() || !doc.contains("base")) return {doc, folder.string()};
+    Document d{read_json_file(path), fs::path(path).parent_path().string()};
+    const bool own_scene_base = inline_scene_base(d, path);
+    if (!d.doc.is_object() || !d.doc.contains("base")) return d;
 
+    json& doc = d.doc;
+    const fs::path folder = fs::path(path).parent_path();
     const json base = doc.at("base");
     const std::string where = path + ": /base = " + base.dump() + ": ";
     if (!base.is_string() || base.get<std::string>().empty())
@@ -59,11 +94,7 @@ Document load_campaign(const std::string& path, int depth) {
                           " (does a file name itself?)");
     Document b = load_campaign(base_path.string(), depth + 1);
     if (b.doc.is_object() && b.doc.contains("scene") && b.doc["scene"].is_string()) {
-        fs::path sp(b.doc["scene"].get<std::string>());
-        if (sp.is_relative()) sp = fs::path(b.folder) / sp;
-        if (!fs::exists(sp, ec))
-            throw ConfigError(base_path.string() + ": /scene = " + b.doc["scene"].dump() +
-                              ": must name an existing scene file (" + sp.string() + ")");
+        const fs::path sp = existing_scene_file(b.doc["scene"], b.folder, base_path.string());
         b.doc["scene"] = read_scene_file(sp);
         b.folder = sp.parent_path().string();
     }
@@ -71,6 +102,10 @@ Document load_campaign(const std::string& path, int depth) {
     if (doc.contains("scene") && doc["scene"].is_string()) {
         fs::path sp(doc["scene"].get<std::string>());
         if (sp.is_relative()) doc["scene"] = (folder / sp).string();
+    }
+    if (own_scene_base) {  // a scene built on a file replaces the base's, as a file would
+        b.doc.erase("scene");
+        b.folder = d.folder;
     }
     b.doc.merge_patch(doc);
     return b;

@@ -107,6 +107,45 @@ TEST(CampaignBase, EveryShippedCampaignFileIsValidAndEachRungDiffersFromTheFullM
     EXPECT_GE(rungs, 5);
 }
 
+// {"scene": {"base": FILE, ...}}: the scene file with the other keys merged in; the quick study
+// states its protocol this way on the shared reduced scene.
+TEST(CampaignBase, ASceneWithABaseIsThatSceneFileWithItsKeysMergedIn) {
+    const campaign::Spec quick = campaign::read_spec(source + "/campaigns/quick.json");
+    json expected = json::parse(read_text(source + "/campaigns/scenes/reduced.json"));
+    expected["stiffness_scaling"] = "radius";
+    expected["mass"] = "r3";
+    EXPECT_EQ(quick.scene, expected);
+    EXPECT_EQ(fs::path(quick.scene_folder), fs::path(source) / "campaigns" / "scenes");
+
+    // A variant's scene patch lands on top of the base's based scene...
+    const campaign::Spec seed2 = campaign::read_spec(source + "/campaigns/fidelity/seed2.json");
+    EXPECT_EQ(seed2.scene["mass"], "r3");
+    EXPECT_EQ(seed2.scene["particles"]["generate"]["seed"], 2);
+    // ...while a variant's own based scene replaces the base's, as a scene file would.
+    const fs::path dir = scratch_dir("scene_base");
+    fs::copy_file(source + "/campaigns/scenes/reduced.json", dir / "mine.json");
+    write_text(dir / "v.json", json{{"base", source + "/campaigns/quick.json"},
+                                    {"scene", {{"base", "mine.json"}, {"damping", 7.0}}}}
+                                   .dump());
+    const campaign::Spec v = campaign::read_spec((dir / "v.json").string());
+    json mine = json::parse(read_text(dir / "mine.json"));
+    mine["damping"] = 7.0;
+    EXPECT_EQ(v.scene, mine);  // no "mass" from quick.json's scene
+    EXPECT_EQ(fs::path(v.scene_folder), dir);
+
+    const fs::path bad = dir / "bad.json";
+    write_text(bad, json{{"base", smoke}, {"scene", {{"base", "nowhere.json"}}}}.dump());
+    EXPECT_NE(refusal(bad).find(bad.string() +
+                                ": /scene = \"nowhere.json\": must name an existing scene file"),
+              std::string::npos)
+        << refusal(bad);
+    write_text(bad, json{{"base", smoke}, {"scene", {{"base", 1}}}}.dump());
+    EXPECT_NE(refusal(bad).find(bad.string() + ": /scene/base = 1: must name a scene file"),
+              std::string::npos)
+        << refusal(bad);
+    fs::remove_all(dir);
+}
+
 TEST(CampaignBase, ABadBaseIsRefusedWithFileKeyAndExpectation) {
     const fs::path dir = scratch_dir("base_bad");
     const fs::path file = dir / "v.json";
