@@ -65,26 +65,30 @@ def run_cmd(cmd, cwd=None, env=None, log_path=None):
 # The packing: the paper scene at Lx = 24 consolidated by gouge at 40 MPa (frictionless gouge,
 # to gouge's settle rule), its HCP sheets and bonds dropped, tiled n times in X.
 
-def base_packing(args):
-    """The consolidated base tile (HDF5 run file), made with gouge if missing."""
-    if args.base:
+def base_packing(args, scene_keys=None, name=""):
+    """The consolidated base tile (HDF5 run file), made with gouge if missing. `scene_keys`
+    (e.g. another convention's) change the paper scene; such a tile is named base_lx24_<name>
+    and `--base` does not stand in for it."""
+    if args.base and not scene_keys:
         return args.base
     pack = os.path.join(args.workdir, "pack")
     os.makedirs(pack, exist_ok=True)
-    out = os.path.join(pack, "base_lx%d.h5" % BASE_LX)
+    stem = os.path.join(pack, "base_lx%d%s" % (BASE_LX, "_" + name if name else ""))
+    out = stem + ".h5"
     if os.path.exists(out):
         return out
     scene = json.load(open(os.path.join(ROOT, "campaigns", "scenes", "paper.json")))
     scene["particles"]["generate"]["lx"] = BASE_LX
     scene["box"]["lx"] = BASE_LX
-    scene["description"] = "peer benchmark base tile: the paper scene with Lx = %d" % BASE_LX
-    scene_path = os.path.join(pack, "base_lx%d.json" % BASE_LX)
-    json.dump(scene, open(scene_path, "w"), indent=1)
-    log("consolidating the base tile (paper scene, Lx = %d, 40 MPa; 1-2 min on one core)"
-        % BASE_LX)
+    scene.update(scene_keys or {})
+    scene["description"] = "peer benchmark base tile: the paper scene with Lx = %d%s" % (
+        BASE_LX, " (%s)" % name if name else "")
+    json.dump(scene, open(stem + ".json", "w"), indent=1)
+    log("consolidating the base tile %s(paper scene, Lx = %d, 40 MPa; 1-2 min on one core)"
+        % (name + " " if name else "", BASE_LX))
     # dem writes its run file under a temporary name and renames it: `out` is whole or absent.
-    run_cmd([args.dem, "run", scene_path, "--out", out, "--threads", "1"],
-            log_path=os.path.join(pack, "base_lx%d.log" % BASE_LX))
+    run_cmd([args.dem, "run", stem + ".json", "--out", out, "--threads", "1"],
+            log_path=stem + ".log")
     return out
 
 

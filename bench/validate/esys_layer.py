@@ -13,9 +13,14 @@
 # each step by applyForceToWall, ESyS's quasi-static servo: the wall moves until the springs carry
 # the target normal force.
 #
+# Conventions (config keys, both optional): "scaling" true gives every pair, bond and wall
+# ESyS's own radius scaling (pair K (ri + rj) / 4, wall pi r K), false (default) the literal
+# constants; "mass" "r3" gives ESyS's default mass r^3, "density" (default) (4/3) pi r^3.
+#
 # Tags: gouge 1 + 4 bin; block particles 2^20 + kind + 4 bin (kind 2 substrate, 3 driver), plus
-# 2^21 for an outer sheet. bin is a radius bin for the literal wall stiffness. ESyS sorts a pair's
-# tags by value before it matches a tagged group, so block tags sort above every gouge tag.
+# 2^21 for an outer sheet. bin is a radius bin for the literal wall stiffness (one bin when
+# scaled). ESyS sorts a pair's tags by value before it matches a tagged group, so block tags sort
+# above every gouge tag.
 import json
 import math
 import os
@@ -34,7 +39,10 @@ KIND_OF = {"gouge": 1, "substrate_hcp": 2, "substrate_roughness": 2, "driver_hcp
 
 cfg = json.load(open(os.environ["VALIDATE_ESYS_CONFIG"]))
 lx, lz, dt, steps = cfg["lx"], cfg["lz"], cfg["dt"], cfg["steps"]
-bins, rlo, rhi = cfg["wall_bins"], cfg["rmin"], cfg["rmax"]
+scaling = bool(cfg.get("scaling", False))
+mass_rule = cfg.get("mass", "density")
+assert mass_rule in ("density", "r3"), mass_rule
+bins, rlo, rhi = (1 if scaling else cfg["wall_bins"]), cfg["rmin"], cfg["rmax"]
 assert 4 * bins <= BLOCK_BIT
 
 rows = []
@@ -73,11 +81,11 @@ for pid, x, y, z, r, group in rows:
     tag = tag_of(pid, r, group)
     tags[pid] = tag
     spheres.append(SimpleSphere(centre=Vec3(x % lx, y, z), radius=r, id=pid, tag=tag,
-                                mass=4.0 / 3.0 * math.pi * r ** 3))
+                                mass=r ** 3 if mass_rule == "r3" else 4.0 / 3.0 * math.pi * r ** 3))
 sim.createParticles(spheres)
 sim.createConnections([TaggedIdConnection(i, j, 0) for i, j in cfg["bonds"]])
 sim.createInteractionGroup(NRotBondPrms(name="bonds", normalK=cfg["k_bond"], breakDistance=1e9,
-                                        tag=0, scaling=False))
+                                        tag=0, scaling=scaling))
 
 kn, ks = cfg["kn"], cfg["ks"]
 SUB, DRV = BLOCK_BIT + 2, BLOCK_BIT + 3
@@ -86,14 +94,15 @@ friction = [("gg", GOUGE, GOUGE, cfg["mu_gouge"]), ("gs", GOUGE, SUB, cfg["mu_bl
 for name, a, b, mu in friction:
     sim.createInteractionGroupTagged(
         RotFrictionPrms(name=name, normalK=kn, dynamicMu=mu, staticMu=mu, shearK=ks,
-                        scaling=False), a, KIND, b, KIND)
+                        scaling=scaling), a, KIND, b, KIND)
 for name, a in (("ss", SUB), ("dd", DRV)):  # unbonded block pairs: elastic repulsion
     sim.createInteractionGroupTagged(NRotElasticPrms(name=name, normalK=cfg["k_block"],
-                                                     scaling=False), a, KIND, a, KIND)
+                                                     scaling=scaling), a, KIND, a, KIND)
     sim.createExclusion("bonds", name)
 
 # ESyS scales a wall contact by pi r: one group per radius bin gives the literal K within half a
-# bin, for every particle (the Z walls hold blocks and gouge alike).
+# bin, for every particle (the Z walls hold blocks and gouge alike). Scaled: one group, ESyS's
+# own pi r K.
 sim.createWall(name="zlo", posn=Vec3(0.0, 0.0, 0.0), normal=Vec3(0.0, 0.0, 1.0))
 sim.createWall(name="zhi", posn=Vec3(0.0, 0.0, lz), normal=Vec3(0.0, 0.0, -1.0))
 for b in range(bins):
@@ -101,7 +110,8 @@ for b in range(bins):
     for wall in ("zlo", "zhi"):
         sim.createInteractionGroupTagged(
             NRotElasticWallPrms(name="%s%d" % (wall, b), wallName=wall,
-                                normalK=cfg["k_wall"] / (math.pi * r_bin)), 4 * b, BIN_MASK)
+                                normalK=cfg["k_wall"] / (1.0 if scaling else math.pi * r_bin)),
+            4 * b, BIN_MASK)
 
 # The driving wall cuts through the driver's outer sheet (ESyS bonds the tagged particles that
 # touch its plane); its springs are pi r k_drive_bond each.

@@ -154,6 +154,24 @@ def run_esys(args, meta, convention, phases, every, out_dir):
 SIGMA_N = 6000.0  # 40 MPa
 K_DRIVE_BOND = 1e10 / math.pi  # ESyS's wall bond is pi r K: 1e10 per HCP particle, near rigid
 ESYS_SERVO_EVERY = 1  # steps between two placements of ESyS's driving wall
+# With mass r^3 the outer sheet is 4 pi / 3 lighter: its wall springs are softened as much, so
+# that their omega dt (0.73 with the literal mass) stays the same.
+R3_MASS_RATIO = 3.0 / (4.0 * math.pi)
+
+
+def convention_scene(convention):
+    """The scene keys of a convention (gouge's names; ESyS gets the same through its config)."""
+    if convention == "esys-default":
+        return {"stiffness_scaling": "radius", "mass": "r3"}
+    return {}
+
+
+def load_base(pargs, convention):
+    """The consolidated base tile of a convention: the peer benchmark's (literal), or the same
+    paper scene with the convention's keys, consolidated by gouge the same way (made once)."""
+    if convention == "literal":
+        return peers.base_packing(pargs)
+    return peers.base_packing(pargs, convention_scene(convention), convention)
 
 
 def load_packing(base, workdir, name):
@@ -197,7 +215,7 @@ def nudged_layer(meta, workdir):
     """The layer with one loaded gouge particle moved NUDGE_DX along X: ESyS reads it from the
     particle file, gouge gets the same move as a drive-patch nudge."""
     pid = loaded_gouge(meta["base"])
-    path = os.path.join(workdir, "layer_nudged.txt")
+    path = os.path.join(workdir, os.path.basename(meta["file"])[:-4] + "_nudged.txt")
     with open(meta["file"]) as f, open(path + ".tmp", "w") as g:
         for line in f:
             t = line.split()
@@ -252,11 +270,14 @@ def run_esys_load(args, meta, convention, phases, every, out_dir):
            "steps": sum(n for _, n in phases), "workers": peers.ESYS_MIN_WORKERS,
            "skin": peers.SKIN,
            "kn": peers.KN, "ks": peers.KS, "k_block": peers.K_BLOCK, "k_bond": peers.K_BLOCK,
-           "k_wall": peers.K_WALL, "k_drive_bond": K_DRIVE_BOND, "mu_gouge": peers.MU_GOUGE,
+           "k_wall": peers.K_WALL, "mu_gouge": peers.MU_GOUGE,
+           "k_drive_bond": K_DRIVE_BOND * (R3_MASS_RATIO if convention == "esys-default" else 1),
            "mu_block": peers.MU_BLOCK, "wall_bins": 200, "rmin": meta["rmin"] - 1e-9,
            "rmax": meta["rmax"] + 1e-9, "bonds": meta["bonds"],
            "substrate_outer": meta["substrate_outer"], "driver_outer": meta["driver_outer"],
            "normal_force": SIGMA_N * area, "ramp_time": args.ramp,
+           "scaling": convention == "esys-default",
+           "mass": "r3" if convention == "esys-default" else "density",
            "servo_every": ESYS_SERVO_EVERY,
            "phases": [{"v": v, "steps": n} for v, n in phases],
            "sample_every": every, "out_dir": os.path.abspath(out_dir)}
@@ -338,7 +359,9 @@ def main():
                     help="load mode: speed of a second phase, L0/t0 (default 0.004, the paper's)")
     ap.add_argument("--then-time", type=float, default=0.0,
                     help="load mode: length of the second phase, t0 (default 0: none)")
-    ap.add_argument("--sample-every", type=int, default=500, help="steps between samples")
+    ap.add_argument("--sample-every", type=int, default=500,
+                    help="volume mode: steps between samples (load mode samples as its base "
+                         "tile does)")
     ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys")
     ap.add_argument("--conventions", default="literal",
                     help="subset of %s (default literal)" % ",".join(CONVENTIONS))
@@ -369,16 +392,22 @@ def main():
         packings = [meta, nudged_packing(meta, args.workdir)][:args.repeats]
         runner = {"gouge": run_gouge, "esys": run_esys}
     else:
-        if conventions != ["literal"]:
-            ap.error("--mode load runs --conventions literal only")
-        base = peers.base_packing(pargs)
-        packings = [load_packing(base, args.workdir, "layer")]
-        if args.repeats > 1:
-            packings.append(nudged_layer(packings[0], args.workdir))
-        meta = packings[0]
+        by_convention, everies = {}, set()
+        for convention in conventions:
+            base = load_base(pargs, convention)
+            name = "layer" if convention == "literal" else "layer_" + convention
+            layers = [load_packing(base, args.workdir, name)]
+            if args.repeats > 1:
+                layers.append(nudged_layer(layers[0], args.workdir))
+            by_convention[convention] = layers
+            with h5py.File(base, "r") as f:  # a restart keeps its scene's sampling: ESyS too
+                everies.add(int(f["run/sample_every"][0]))
+        if len(everies) > 1:
+            ap.error("the base tiles sample at different intervals (%s steps): remove one from "
+                     "%s/pack" % (", ".join(map(str, sorted(everies))), args.workdir))
+        args.sample_every = everies.pop()
+        meta = by_convention[conventions[0]][0]
         runner = {"gouge": run_gouge_load, "esys": run_esys_load}
-        with h5py.File(base, "r") as f:  # a restart keeps its scene's sampling: ESyS matches it
-            args.sample_every = int(f["run/sample_every"][0])
     phases = [(args.v, args.time)] + ([(args.then_v, args.then_time)] if args.then_time else [])
     phases = [(v, int(round(t / peers.DT)) // args.sample_every * args.sample_every)
               for v, t in phases]
@@ -397,6 +426,8 @@ def main():
             "%.1e at 40 MPa" % (meta["particles"], meta["gouge"], gap, v, n, n * peers.DT,
                                 inertial))
     for convention in conventions:
+        if args.mode == "load":
+            packings = by_convention[convention]
         for code in codes:
             for k, pack in enumerate(packings):
                 results["runs"].append(one_run(args, code, runner[code], k, pack, convention,
