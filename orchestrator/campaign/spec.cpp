@@ -295,8 +295,8 @@ void read_controls(JsonReader& r, const json& doc, Spec& s) {
 
 void read_clock_advance(JsonReader& r, const json& doc, Spec& s) {
     const json ca = doc.value("clock_advance", json());
-    if (ca.is_null() ||
-        !r.object(ca, "/clock_advance", {"pressure_MPa", "amplitudes", "margin", "horizon"}))
+    if (ca.is_null() || !r.object(ca, "/clock_advance",
+                                  {"pressure_MPa", "amplitudes", "margin", "horizon", "times"}))
         return;
     auto& clock = s.clock;
     clock.pressure_mpa =
@@ -320,6 +320,18 @@ void read_clock_advance(JsonReader& r, const json& doc, Spec& s) {
     }
     clock.margin = r.number(ca, "/clock_advance", "margin", clock.margin, positive("t0"));
     clock.horizon = r.number(ca, "/clock_advance", "horizon", clock.horizon, positive("t0"));
+    clock.times = static_cast<int>(r.integer(ca, "/clock_advance", "times", 0, 0));
+    const auto at = std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), clock.pressure_mpa);
+    if (clock.times > 0 && at != s.pressures_mpa.end()) {
+        const TimesRule& rule = s.times[at - s.pressures_mpa.begin()];
+        if (!rule.listed.empty())
+            r.error("/clock_advance/times", ca.value("times", json()),
+                    "needs vibration times picked at pressure_MPa, not listed (or 0)");
+        else if (clock.times > rule.count)
+            r.error("/clock_advance/times", ca.value("times", json()),
+                    "must be at most the count of vibration times at pressure_MPa (" +
+                        std::to_string(rule.count) + ")");
+    }
 }
 
 // The protocol drives the outer sheets by name.

@@ -46,12 +46,15 @@ struct TimesRule {
 // amplitudes and the control's twins continue past the extension until `margin` after the
 // reference's next slip (when it comes within `horizon` of the extension's end), and record when
 // their own next slip came (db/README.md). The control is the reference bit for bit: its advance
-// is 0 without running it longer.
+// is 0 without running it longer. `times` of the pressure's picked vibration times are placed
+// where the reference's next slip starts within `horizon` after the extension's end (plan/
+// pick_times.hpp), so that the advance is measured at all.
 struct ClockAdvance {
     double pressure_mpa = NAN;       // NaN: off
     std::vector<double> amplitudes;  // L0, each one of the campaign's amplitudes
     double margin = 0.2;             // t0 past the reference's next slip
     double horizon = 1.0;            // t0 past the extension at most
+    int times = 0;                   // vibration times picked just before a slip
     bool covers(double pressure, double amplitude, bool twin) const {
         return std::abs(pressure - pressure_mpa) < 1e-9 &&
                (twin ||

@@ -126,11 +126,23 @@ Outcome run_campaign(const campaign::Spec& spec, const plan::Layout& layout, db:
         } else {
             const Series series = read_series(layout.absolute(ref.output));
             const double t_end = series.column("time").back();
+            plan::PickRule pick{rule.count};
+            if (std::abs(ps.p - spec.clock.pressure_mpa) < 1e-9) {
+                // The clock advance's times: the reference's next slip past the extension's end,
+                // within the horizon (the rule the runs are continued by, below).
+                pick.before_slip = spec.clock.times;
+                pick.lead_min = plan::run_end(spec, 0.0);
+                pick.lead_max = pick.lead_min + spec.clock.horizon;
+            }
             const plan::PickResult picked = plan::pick_vibration_times(
-                series, t0 + rule.after, t_end - plan::window_end(spec, 0.0) - 0.01, rule.count);
+                series, t0 + rule.after, t_end - plan::window_end(spec, 0.0) - 0.01, pick);
             log << "[info] " << ps.p
                 << " MPa: " << (picked.stick_slip ? "stick-slip" : "steady sliding") << " ("
-                << picked.slips << " slips); vibration times:";
+                << picked.slips << " slips";
+            if (pick.before_slip > 0)
+                log << ", " << picked.before_slip << " of the times within " << spec.clock.horizon
+                    << " t0 before a slip";
+            log << "); vibration times:";
             for (double t : picked.times) log << " " << t;
             log << "\n";
             ps.t_prime = picked.times;

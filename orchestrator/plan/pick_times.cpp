@@ -1,62 +1,82 @@
 #include "plan/pick_times.hpp"
 
+#include "measure/slips.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace gouge::plan {
 
-PickResult pick_vibration_times(const Series& ref, double t_from, double t_to, int count) {
-    PickResult out;
-    const auto& t = ref.column("time");
-    const auto& mu = ref.column("mu");
-    const auto& k = ref.column("kinetic_energy");
-    std::vector<size_t> in;
-    for (size_t i = 0; i < t.size(); ++i)
-        if (t[i] >= t_from && t[i] <= t_to && std::isfinite(mu[i])) in.push_back(i);
-    if (in.empty() || count <= 0) return out;
-    std::vector<double> ks;
-    for (size_t i : in) ks.push_back(k[i]);
-    std::nth_element(ks.begin(), ks.begin() + ks.size() / 2, ks.end());
-    const double threshold = 10.0 * ks[ks.size() / 2];
-    std::vector<double> slip_times;
-    for (size_t i : in)
-        if (k[i] > threshold && (slip_times.empty() || t[i] - slip_times.back() > 0.05))
-            slip_times.push_back(t[i]);
-    out.slips = static_cast<int>(slip_times.size());
-    out.stick_slip = out.slips >= 2;
-    if (!out.stick_slip) {
-        for (int n = 0; n < count; ++n)
-            out.times.push_back(t_from + (t_to - t_from) * (n + 0.5) / count);
-        return out;
-    }
-    std::vector<std::pair<double, double>> cand;  // (mu, t)
-    for (size_t i : in) {
-        bool ok = true;
-        for (double s : slip_times)
-            if (t[i] > s - 0.15 && t[i] < s + 0.1) ok = false;
-        if (ok) cand.emplace_back(mu[i], t[i]);
-    }
-    std::sort(cand.begin(), cand.end());
-    for (int n = 0; n < count && !cand.empty(); ++n) {
-        const size_t target = static_cast<size_t>((n + 0.5) / count * cand.size());
-        // nearest candidate to the quantile that keeps 0.2 t0 from the times already chosen
-        for (size_t off = 0; off < cand.size(); ++off) {
+namespace {
+
+constexpr double kAfterSlip = 0.1, kBeforeSlip = 0.15, kApart = 0.2;  // t0
+
+using Candidates = std::vector<std::pair<double, double>>;  // (mu, t), sorted by mu
+
+// Appends up to n times from `cand` at the (k + 1/2)/n quantiles of mu, each the nearest
+// candidate to its quantile that keeps kApart from every time already in `times`.
+int take_at_quantiles(const Candidates& cand, int n, std::vector<double>& times) {
+    int taken = 0;
+    for (int k = 0; k < n && !cand.empty(); ++k) {
+        const long target = static_cast<long>((k + 0.5) / n * cand.size());
+        for (long off = 0; off < static_cast<long>(cand.size()); ++off) {
             bool placed = false;
-            for (int sign : {1, -1}) {
-                const long idx = static_cast<long>(target) + sign * static_cast<long>(off);
+            for (long idx : {target + off, target - off}) {
                 if (idx < 0 || idx >= static_cast<long>(cand.size())) continue;
                 const double tc = cand[idx].second;
                 bool far = true;
-                for (double c : out.times) far = far && std::abs(c - tc) >= 0.2;
+                for (double c : times) far = far && std::abs(c - tc) >= kApart;
                 if (far) {
-                    out.times.push_back(tc);
+                    times.push_back(tc);
                     placed = true;
                     break;
                 }
             }
-            if (placed) break;
+            if (placed) {
+                ++taken;
+                break;
+            }
         }
     }
+    return taken;
+}
+
+}  // namespace
+
+PickResult pick_vibration_times(const Series& ref, double t_from, double t_to,
+                                const PickRule& rule) {
+    PickResult out;
+    const auto& t = ref.column("time");
+    const auto& mu = ref.column("mu");
+    std::vector<size_t> in;
+    for (size_t i = 0; i < t.size(); ++i)
+        if (t[i] >= t_from && t[i] <= t_to && std::isfinite(mu[i])) in.push_back(i);
+    if (in.empty() || rule.count <= 0) return out;
+    // Slips over the whole series: one that starts just after t_to still bounds the last stick.
+    const auto slips = measure::slips(t, mu);
+    size_t inside = 0;
+    for (const auto& [start, end] : slips) inside += start >= t_from && start <= t_to;
+    out.slips = static_cast<int>(inside);
+    out.stick_slip = out.slips >= 2;
+    if (!out.stick_slip) {
+        for (int n = 0; n < rule.count; ++n)
+            out.times.push_back(t_from + (t_to - t_from) * (n + 0.5) / rule.count);
+        return out;
+    }
+    Candidates all, before;
+    size_t next = 0;  // the first slip that has not ended by kAfterSlip before t[i]
+    for (size_t i : in) {
+        while (next < slips.size() && slips[next].second + kAfterSlip <= t[i]) ++next;
+        if (next < slips.size() && t[i] > slips[next].first - kBeforeSlip) continue;
+        all.emplace_back(mu[i], t[i]);
+        const double lead = next < slips.size() ? slips[next].first - t[i] : INFINITY;
+        if (lead >= rule.lead_min && lead <= rule.lead_max) before.emplace_back(mu[i], t[i]);
+    }
+    std::sort(all.begin(), all.end());
+    std::sort(before.begin(), before.end());
+    const int n_before = std::clamp(rule.before_slip, 0, rule.count);
+    out.before_slip = take_at_quantiles(before, n_before, out.times);
+    take_at_quantiles(all, rule.count - out.before_slip, out.times);
     std::sort(out.times.begin(), out.times.end());
     return out;
 }

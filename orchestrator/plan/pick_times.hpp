@@ -1,11 +1,14 @@
 #pragma once
 // Picking vibration times from a reference run's mu(t) (campaigns/README.md).
 //
-// Slips are samples whose kinetic energy exceeds 10x the median of the candidate interval.
-// With at least two slips the run is stick-slip: the candidates are the samples at least
-// 0.1 t0 after a slip and 0.15 t0 before the next one (inside stick phases); N times are chosen at
-// distinct shear-stress levels, the (k + 1/2)/N quantiles of mu among the candidates, at least
-// 0.2 t0 apart. Otherwise (steady sliding) N times are spread evenly over the interval.
+// Slips are those of the one slip definition (measure/slips.hpp: mu falls by more than 0.01 within
+// 0.05 t0). With at least two slips the run is stick-slip: the candidates are the samples at
+// least 0.1 t0 after a slip's end and 0.15 t0 before the next slip's start (inside stick phases).
+// `before_slip` of the N times are taken among the candidates whose next slip starts between
+// `lead_min` and `lead_max` after them (the clock advance's times), at the (k + 1/2)/n quantiles
+// of mu there; the others at the (k + 1/2)/(N - n) quantiles of mu among all candidates; all at
+// least 0.2 t0 apart, so at distinct shear-stress levels. Otherwise (steady sliding) the N times
+// are spread evenly over the interval.
 
 #include "observe/series.hpp"
 
@@ -13,13 +16,21 @@
 
 namespace gouge::plan {
 
+struct PickRule {
+    int count = 0;                      // times in all
+    int before_slip = 0;                // of which this many just before a slip (stick-slip only)
+    double lead_min = 0, lead_max = 0;  // t0 from t' to the start of that slip
+};
+
 struct PickResult {
     std::vector<double> times;  // absolute t'
     bool stick_slip = false;
     int slips = 0;
+    int before_slip = 0;  // how many of `times` came from the before-slip candidates
 };
 
-// Candidates lie in [t_from, t_to]; returns up to `count` times, ascending.
-PickResult pick_vibration_times(const Series& reference, double t_from, double t_to, int count);
+// Candidates lie in [t_from, t_to]; returns up to `rule.count` times, ascending.
+PickResult pick_vibration_times(const Series& reference, double t_from, double t_to,
+                                const PickRule& rule);
 
 }  // namespace gouge::plan

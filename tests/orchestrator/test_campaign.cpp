@@ -600,7 +600,15 @@ INSTANTIATE_TEST_SUITE_P(
                 "/clock_advance/pressure_MPa = 4: must be one of /pressures_MPa"},
         BadCase{"clock_amplitude",
                 R"({"clock_advance": {"pressure_MPa": 40, "amplitudes": [3e-5]}})",
-                "/clock_advance/amplitudes/0 = 3e-05: must be one of /amplitudes"}),
+                "/clock_advance/amplitudes/0 = 3e-05: must be one of /amplitudes"},
+        BadCase{"clock_times",
+                R"({"clock_advance": {"pressure_MPa": 40, "amplitudes": [1e-4], "times": 3}})",
+                "/clock_advance/times = 3: needs vibration times picked at pressure_MPa"},
+        BadCase{"clock_times_count",
+                R"({"vibration_times": {"times": null, "count": 2, "after": 0.2},
+                    "clock_advance": {"pressure_MPa": 40, "amplitudes": [1e-4], "times": 3}})",
+                "/clock_advance/times = 3: must be at most the count of vibration times at "
+                "pressure_MPa (2)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
