@@ -35,12 +35,13 @@ struct Document {
 };
 
 // The scene file at `where`'s /scene (relative to `folder`), or a ConfigError naming it.
-fs::path existing_scene_file(const json& name, const fs::path& folder, const std::string& where) {
+fs::path existing_scene_file(const json& name, const fs::path& folder, const std::string& where,
+                             const std::string& pointer) {
     fs::path sp(name.get<std::string>());
     if (sp.is_relative()) sp = folder / sp;
     std::error_code ec;
     if (!fs::exists(sp, ec))
-        throw ConfigError(where + ": /scene = " + name.dump() +
+        throw ConfigError(where + ": " + pointer + " = " + name.dump() +
                           ": must name an existing scene file (" + sp.string() + ")");
     return sp;
 }
@@ -58,7 +59,7 @@ bool inline_scene_base(Document& d, const std::string& origin) {
     if (!name.is_string() || name.get<std::string>().empty())
         throw ConfigError(origin + ": /scene/base = " + name.dump() +
                           ": must name a scene file (relative to the campaign file)");
-    const fs::path sp = existing_scene_file(name, d.folder, origin);
+    const fs::path sp = existing_scene_file(name, d.folder, origin, "/scene/base");
     patch.erase("base");
     json scene = read_scene_file(sp);
     scene.merge_patch(patch);
@@ -94,7 +95,8 @@ Document load_campaign(const std::string& path, int depth) {
                           " (does a file name itself?)");
     Document b = load_campaign(base_path.string(), depth + 1);
     if (b.doc.is_object() && b.doc.contains("scene") && b.doc["scene"].is_string()) {
-        const fs::path sp = existing_scene_file(b.doc["scene"], b.folder, base_path.string());
+        const fs::path sp =
+            existing_scene_file(b.doc["scene"], b.folder, base_path.string(), "/scene");
         b.doc["scene"] = read_scene_file(sp);
         b.folder = sp.parent_path().string();
     }

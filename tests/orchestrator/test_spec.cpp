@@ -135,9 +135,10 @@ TEST(CampaignBase, ASceneWithABaseIsThatSceneFileWithItsKeysMergedIn) {
 
     const fs::path bad = dir / "bad.json";
     write_text(bad, json{{"base", smoke}, {"scene", {{"base", "nowhere.json"}}}}.dump());
-    EXPECT_NE(refusal(bad).find(bad.string() +
-                                ": /scene = \"nowhere.json\": must name an existing scene file"),
-              std::string::npos)
+    EXPECT_NE(
+        refusal(bad).find(bad.string() +
+                          ": /scene/base = \"nowhere.json\": must name an existing scene file"),
+        std::string::npos)
         << refusal(bad);
     write_text(bad, json{{"base", smoke}, {"scene", {{"base", 1}}}}.dump());
     EXPECT_NE(refusal(bad).find(bad.string() + ": /scene/base = 1: must name a scene file"),
