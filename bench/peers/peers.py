@@ -351,7 +351,7 @@ def write_atom_data(meta, out_dir, types):
     return data
 
 
-def write_liggghts(meta, steps, every, out_dir):
+def write_liggghts(meta, steps, every, out_dir, v=V_TOP):
     data = write_atom_data(meta, out_dir, 4)
 
     def kn(i, j):
@@ -369,7 +369,7 @@ def write_liggghts(meta, steps, every, out_dir):
 
     text = LIGGGHTS_IN.format(data=data, skin=SKIN, kn=liggghts_matrix(kn),
                               kt=liggghts_matrix(kt), zero=liggghts_matrix(lambda i, j: 0.0),
-                              mu=liggghts_matrix(mu), dt=DT, lz="%.17g" % meta["lz"], v=V_TOP,
+                              mu=liggghts_matrix(mu), dt=DT, lz="%.17g" % meta["lz"], v=v,
                               every=every, steps=steps)
     path = os.path.join(out_dir, "in.shear")
     open(path, "w").write(text)

@@ -1,10 +1,10 @@
-"""Cross-code shear check: gouge against ESyS-Particle on one sheared layer (issue 13).
+"""Cross-code shear check: gouge against ESyS-Particle (and LIGGGHTS) on one sheared layer (issue 13).
 
 Run through bench/validate/run; what is compared and how to read it: bench/validate/README.md.
 The layer is the paper scene at Lx = 24 consolidated by gouge at 40 MPa (the peer benchmark's base
 tile, bench/peers). Two modes:
   volume: its HCP sheets and bonds dropped, the two roughness layers kinematic; the top layer
-          moves at V in X, nothing moves in Y (constant volume);
+          moves at V in X, nothing moves in Y (constant volume); also LIGGGHTS (literal only);
   load:   the whole layer, both blocks bonded; the driver's outer HCP sheet moves at V in X under
           a constant normal force (gouge: its massless servo; ESyS-Particle: a bonded wall placed
           by applyForceToWall), the substrate's outer sheet fixed.
@@ -38,7 +38,9 @@ TOP_CONTRIBUTIONS = 3  # K background also reported without this many largest pa
 # pair stiffness K (ri + rj) / 4, wall pi r K, mass r^3 (gouge: stiffness_scaling "radius",
 # density 3 / (4 pi)).
 CONVENTIONS = ("literal", "esys-default")
-CODES = ("gouge", "esys")
+CODES = ("gouge", "esys", "liggghts")
+# LIGGGHTS has no bonds here and no radius-scaled stiffness: constant volume, literal constants.
+LIGGGHTS_MODES, LIGGGHTS_CONVENTIONS = ("volume",), ("literal",)
 
 
 def log(msg):
@@ -147,6 +149,25 @@ def run_esys(args, meta, convention, phases, every, out_dir):
     lines = [l for l in open(res["fields"]["ke_raw"]) if l.strip()]
     ke = np.array([float(v) for v in lines[-1].split()])
     return series, np.sort(ke)[::-1]
+
+
+def run_liggghts(args, meta, convention, phases, every, out_dir):
+    """The peer benchmark's LIGGGHTS input (bench/peers: hooke/stiffness with tangential
+    history, the same per-kind constants, frictionless Z walls; the layers moved by fix move) at
+    speed V, one process. LIGGGHTS reports the touching pairs, not which of them slide: no R_s,
+    and no per-particle kinetic energy at the end."""
+    (v, steps), = phases
+    inp = peers.write_liggghts(meta, steps, every, out_dir, v=v)
+    res = peers.run_lmp_family("liggghts", inp, 1, list(range(0, steps + 1, every)), meta,
+                               out_dir)
+    steps_seen = sorted(res["obs"])
+    obs = [res["obs"][k] for k in steps_seen]
+    series = {"step": np.array(steps_seen, dtype=float),
+              "fx": np.array([o["fx_top"] for o in obs]),
+              "fy": np.array([o["fy_top"] for o in obs]),
+              "ke": np.array([o["ke_gouge"] for o in obs]),
+              "contacts": np.array([o["contacts"] for o in obs])}
+    return series, np.array([])
 
 # ---------------------------------------------------------------------------------------------
 # Constant normal load: the whole bonded layer of the base tile.
@@ -318,8 +339,12 @@ def statistics(series, ke_final, gouge_count, area, first, last):
     mu = -series["fx"][half] / series["fy"][half]
     sigma = series["fy"][half] / area
     ke = series["ke"][half]
-    contacts = (series["slipping"] + series["sticking"])[half]
-    rs = series["slipping"][half] / np.maximum(series["sticking"][half], 1)
+    if "slipping" in series:
+        contacts = (series["slipping"] + series["sticking"])[half]
+        rs = series["slipping"][half] / np.maximum(series["sticking"][half], 1)
+    else:  # a code that counts touching pairs only (LIGGGHTS)
+        contacts = series["contacts"][half]
+        rs = np.full(len(half), np.nan)
 
     def block(x):
         blocks = np.array_split(x, BLOCKS)
@@ -334,7 +359,8 @@ def statistics(series, ke_final, gouge_count, area, first, last):
     for name, x in fields:
         mean, err, means = block(x)
         t = np.arange(len(x), dtype=float)
-        slope = float(np.polyfit(t, x, 1)[0]) * len(x)  # change over the half, from a fit
+        # change over the half, from a fit (none for a measure the code does not report)
+        slope = float(np.polyfit(t, x, 1)[0]) * len(x) if np.all(np.isfinite(x)) else math.nan
         out[name] = {"mean": mean, "err": err, "p5": float(np.percentile(x, 5)),
                      "p95": float(np.percentile(x, 95)), "trend": slope,
                      "blocks": [float(b) for b in means]}
@@ -362,7 +388,9 @@ def main():
     ap.add_argument("--sample-every", type=int, default=500,
                     help="volume mode: steps between samples (load mode samples as its base "
                          "tile does)")
-    ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys")
+    ap.add_argument("--codes", default="gouge,esys",
+                    help="subset of %s (default gouge,esys; liggghts: volume mode, literal "
+                         "conventions)" % ",".join(CODES))
     ap.add_argument("--conventions", default="literal",
                     help="subset of %s (default literal)" % ",".join(CONVENTIONS))
     ap.add_argument("--repeats", type=int, default=2,
@@ -381,6 +409,11 @@ def main():
         ap.error("--v and --time must be > 0, --sample-every >= 1, --repeats 1 or 2")
     if args.then_time and (args.mode != "load" or args.then_v <= 0 or args.then_time < 0):
         ap.error("--then-time is for --mode load, with --then-v > 0")
+    if "liggghts" in codes and (args.mode not in LIGGGHTS_MODES or
+                                any(c not in LIGGGHTS_CONVENTIONS for c in conventions)):
+        ap.error("--codes liggghts runs in --mode %s with --conventions %s only (no bonded "
+                 "blocks, no radius-scaled stiffness in its input)" %
+                 ("/".join(LIGGGHTS_MODES), ",".join(LIGGGHTS_CONVENTIONS)))
     args.workdir = os.path.abspath(args.workdir)
     args.dem = os.path.abspath(args.dem)
     os.makedirs(args.workdir, exist_ok=True)
@@ -390,7 +423,7 @@ def main():
     gap, dbar = layer_gap(meta)
     if args.mode == "volume":
         packings = [meta, nudged_packing(meta, args.workdir)][:args.repeats]
-        runner = {"gouge": run_gouge, "esys": run_esys}
+        runner = {"gouge": run_gouge, "esys": run_esys, "liggghts": run_liggghts}
     else:
         by_convention, everies = {}, set()
         for convention in conventions:
