@@ -84,11 +84,6 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
         const double ri = p.radius[i], rj = p.radius[j];
         const double sum = ri + rj;
         const bool touching = dx * dx + dy * dy + dz * dz < sum * sum;  // as in evaluate_batch
-        // The gather that follows reads the partner's velocity and spin and the pair's history:
-        // start those loads now (they miss L1 on a real packing).
-        __builtin_prefetch(p.v.data() + 3 * j);
-        __builtin_prefetch(p.w.data() + 3 * j);
-        __builtin_prefetch(&pairs.history[k]);
         b.k[n] = k;
         b.dx[n] = dx;
         b.dy[n] = dy;
