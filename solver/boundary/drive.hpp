@@ -54,8 +54,9 @@ struct Vibration {
         const double df = 0.5 / tau * (1.0 / (c1 * c1) - 1.0 / (c2 * c2));
         return amplitude * (df * std::sin(omega * s) + envelope(t) * omega * std::cos(omega * s));
     }
-    // Interval outside which |u| < 1e-8 A (4 tau before, T + 4 tau after), where drops and energies
-    // are measured..
+    // The vibration window (SPEC: f is non-negligible from 4 tau before to T + 4 tau after), where
+    // drops and energies are measured. At its edges f = 3.3e-4 (tau = 0.01, T = 0.02); it falls
+    // by e^2 per tau beyond them (2e-9 at 10 tau before t', where campaigns fork).
     double window_begin() const { return t_prime - 4.0 * tau; }
     double window_end() const { return t_prime + duration + 4.0 * tau; }
 };
