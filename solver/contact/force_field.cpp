@@ -200,7 +200,7 @@ void pair_forces(Particles& p, const Materials& material, bool radius_scaling, P
     }
     TwoGammas two_gammas;
     const bool dashpot = dashpots(material, two_gammas);
-    PairBatch b;
+    PairBatch b{};
     const Index end = pairs.owner_begin(hi);
     for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += pair_batch_size) {
         const int count = static_cast<int>(std::min<Index>(pair_batch_size, end - k0));

@@ -11,8 +11,16 @@
 
 namespace gouge {
 
-constexpr int pair_batch_size = 64;
+// 128 pairs: on the paper scene 2-3 % faster than 64 (fewer batch ends; docs/benchmarks.md).
+constexpr int pair_batch_size = 128;
+// The SIMD loop runs over whole vectors: a batch's count is rounded up to this many lanes (8
+// doubles, the widest vector), and the lanes past the count compute on whatever the arrays hold
+// and are never read back. Without it the last few pairs of every batch take the scalar
+// remainder loop, which with its roots and divisions costs as much as the vectors before it.
+constexpr int pair_batch_lanes = 8;
+static_assert(pair_batch_size % pair_batch_lanes == 0);
 
+// Value-initialise (PairBatch b{}) so that the padding lanes start as zeros.
 struct PairBatch {
     int count = 0;                         // touching pairs in this batch
     alignas(64) Index k[pair_batch_size];  // their pair indices, ascending
@@ -42,9 +50,9 @@ struct PairBatch {
 // is kn delta exactly, as before dashpots existed.
 template <bool radius_scaling, bool dashpot = false>
 [[gnu::noinline]] inline void evaluate_batch(double dt, PairBatch& b) {
-    const int count = b.count;
+    const int lanes = (b.count + pair_batch_lanes - 1) / pair_batch_lanes * pair_batch_lanes;
 #pragma omp simd
-    for (int q = 0; q < count; ++q) {
+    for (int q = 0; q < lanes; ++q) {
         const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
         const double sum = b.ri[q] + b.rj[q];
         const double dist2 = dx * dx + dy * dy + dz * dz;

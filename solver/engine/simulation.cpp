@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -162,17 +163,19 @@ void Simulation::check_and_maybe_rebuild() {
     if (rebuild) rebuild_pairs();
 }
 
-void Simulation::fused_euler_step() {
-    // Symplectic Euler on a step without a sample: forces, kick, drift and the per-particle
-    // check in one parallel region. The arithmetic is that of compute_forces, update_servos,
+void Simulation::fused_euler_step(bool take_sample) {
+    // Symplectic Euler: forces, the sample (if any), kick, drift and the per-particle check in
+    // one parallel region. The arithmetic is that of compute_forces, sample, update_servos,
     // integrate_after_force and check_and_maybe_rebuild run one after the other, so the result
     // is bit for bit the same as the unfused step. Prescribed particles are checked after they
-    // are placed, as in the unfused step.
+    // are placed, as in the unfused step. The sample reads the forces and the state before the
+    // kick, as the unfused step takes it (the servos, which it reads, move after the region).
     const Index n = p.size();
     const StepCheck check(speed_limit, pairs.skin);
     size_workspace(pairs, bonds, n, ws);
     Index bad = -1;
     bool rebuild = false;
+    std::exception_ptr sample_failure;
 #pragma omp parallel reduction(max : bad) reduction(|| : rebuild)
     {
         pair_and_bond_phase(p, ff, bonds, pairs, dt, ws);
@@ -180,9 +183,19 @@ void Simulation::fused_euler_step() {
         // Stage by stage over this thread's particles (the same ones in every stage).
         const auto [lo, hi] = static_share(n);
         gather_particles(lo, hi, p, ff, bonds, pairs, ws);
+        if (take_sample) {  // the same on every thread
+#pragma omp barrier
+#pragma omp single
+            try {  // an exception must not leave the parallel region
+                sample();
+            } catch (...) {
+                sample_failure = std::current_exception();
+            }
+        }
         kick_drift_range(p, lo, hi, dt, dt);
         check.moving(p, pairs, lo, hi, bad, rebuild);
     }
+    if (sample_failure) std::rethrow_exception(sample_failure);
     for (BoundarySet& b : sets) update_servos(b, p, dt);
     ++step;
     for (const BoundarySet& b : sets) place(b, p, time());
@@ -246,9 +259,9 @@ void Simulation::advance(std::int64_t steps,
         if (stop_requested())  // between two steps: the state is whole
             throw Interrupted("stopped by " + stop_signal_name() + " at step " +
                               std::to_string(step) + " (t = " + std::to_string(time()) + ")");
-        if (integrator == Integrator::symplectic_euler && step % sample_every != 0 &&
-            !dense(time())) {
-            fused_euler_step();
+        const bool take_sample = step % sample_every == 0 || dense(time());
+        if (integrator == Integrator::symplectic_euler && fuse_steps) {
+            fused_euler_step(take_sample);
         } else if (integrator == Integrator::velocity_verlet) {
             integrate_before_force(integrator, p, dt);
             ++step;
@@ -260,7 +273,7 @@ void Simulation::advance(std::int64_t steps,
             if (step % sample_every == 0 || dense(time())) sample();
         } else {
             compute_forces(p, ff, bonds, pairs, dt, ws);
-            if (step % sample_every == 0 || dense(time())) sample();
+            if (take_sample) sample();
             for (BoundarySet& b : sets) update_servos(b, p, dt);
             integrate_after_force(integrator, p, dt);
             ++step;

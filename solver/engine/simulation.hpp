@@ -57,6 +57,10 @@ public:
     std::int64_t sample_every = 100;
     std::vector<std::pair<double, double>> dense_windows;  // sample every step inside these
     bool forces_current = false;  // p.f holds the forces of the current state (velocity Verlet)
+    // Symplectic Euler runs each step as one parallel region (forces, sample, kick, drift,
+    // check); false runs the stages one after the other: the same bits, slower (for the test
+    // that holds them equal).
+    bool fuse_steps = true;
 
     double time() const { return static_cast<double>(step) * dt; }
 
@@ -83,7 +87,7 @@ private:
     void sample_final_state();
     bool dense(double t) const;
     void check_and_maybe_rebuild();
-    void fused_euler_step();
+    void fused_euler_step(bool take_sample);
     [[noreturn]] void report_blow_up() const;
     // Set by advance() for its steps:
     std::vector<Index> prescribed;  // particles with inv_mass = 0, placed by their boundary set

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 
 using namespace gouge;
@@ -151,20 +153,33 @@ TEST(Determinism, SwitchingThreadCountsMidRunGivesTheSameBits) {
     EXPECT_GT(touching, 100);  // and springs in play
 }
 
-// The step loop fuses forces, kick, drift and the rebuild check into one parallel region on
-// steps without a sample, and runs them one after the other on sampled steps. Both must give the
-// same bits, with a driven boundary and a servo in play.
+// The step loop fuses forces, the sample, kick, drift and the rebuild check into one parallel
+// region; run one after the other, the stages must give the same bits, with a driven boundary
+// and a servo in play, whether every step is sampled or none. The samples agree too.
 TEST(Determinism, FusedAndUnfusedStepsGiveTheSameBits) {
-    auto run = [](std::int64_t sample_every) {
+    auto run = [](std::int64_t sample_every, bool fuse) {
         Simulation s = sheared_packing(16, 8, 11);
         s.sets[0].axis[1].servo = Servo{50.0, -1.0, 1e-3, 0.5};
         s.sample_every = sample_every;
+        s.fuse_steps = fuse;
         s.prepare();
         s.advance(2500);
         return s;
     };
-    const Simulation unfused = run(1);      // every step sampled: never fused
-    const Simulation fused = run(1000000);  // only step 0 sampled
+    const Simulation unfused = run(1, false);     // every step sampled, stages one by one
+    const Simulation sampled = run(1, true);      // every step sampled, fused
+    const Simulation fused = run(1000000, true);  // only step 0 sampled
+    ASSERT_EQ(sampled.series.columns.size(), unfused.series.columns.size());
+    for (size_t c = 0; c < unfused.series.columns.size(); ++c) {
+        ASSERT_GE(unfused.series.columns[c].size(), 2500u);
+        ASSERT_EQ(sampled.series.columns[c].size(), unfused.series.columns[c].size());
+        for (size_t r = 0; r < unfused.series.columns[c].size(); ++r)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(sampled.series.columns[c][r]),
+                      std::bit_cast<std::uint64_t>(unfused.series.columns[c][r]))
+                << "column " << c << " sample " << r;
+    }
+    EXPECT_TRUE(bitwise_equal(unfused.p.x, sampled.p.x));
+    EXPECT_TRUE(bitwise_equal(unfused.p.v, sampled.p.v));
     EXPECT_GT(fused.pairs.builds, 1);
     EXPECT_GT(std::abs(fused.sets[0].axis[1].servo->offset), 0.0);
     EXPECT_TRUE(bitwise_equal(unfused.p.x, fused.p.x));
