@@ -28,7 +28,17 @@ Vec3 BoundarySet::velocity(double t) const {
 
 Vec3 BoundarySet::total_force(const Particles& p) const {
     Vec3 f = Vec3::Zero();
-    for (Index i : members) f += p.f.col(i);
+    if (!tethered()) {
+        for (Index i : members) f += p.f.col(i);
+        return f;
+    }
+    for (size_t k = 0; k < members.size(); ++k) {
+        const Index i = members[k];
+        for (int c = 0; c < 3; ++c) {
+            const double anchor = x0(c, static_cast<Index>(k)) + anchor_offset[c];
+            f[c] -= tether_force(tether, anchor, p.x(c, i));
+        }
+    }
     return f;
 }
 
@@ -55,18 +65,26 @@ void attach(BoundarySet& set, Particles& p) {
     for (size_t k = 0; k < set.members.size(); ++k) {
         const Index i = set.members[k];
         set.x0.col(static_cast<Index>(k)) = p.x.col(i);
-        p.inv_mass[i] = 0.0;
+        p.inv_mass[i] = set.tethered() ? 1.0 / p.mass[i] : 0.0;
         p.inv_inertia[i] = 0.0;
     }
 }
 
-void rebase(BoundarySet& set, const Particles& p) {
-    for (size_t k = 0; k < set.members.size(); ++k)
-        set.x0.col(static_cast<Index>(k)) = p.x.col(set.members[k]);
+void rebase(BoundarySet& set, const Particles& p, double t) {
+    if (set.tethered()) place_anchors(set, p, t);
+    for (size_t k = 0; k < set.members.size(); ++k) {
+        const Index c = static_cast<Index>(k);
+        if (set.tethered())
+            set.x0.col(c) = set.x0.col(c) + set.anchor_offset;
+        else
+            set.x0.col(c) = p.x.col(set.members[k]);
+    }
     for (AxisMotion& m : set.axis) m = AxisMotion{};
+    set.anchor_offset.setZero();
 }
 
 void place(const BoundarySet& set, Particles& p, double t) {
+    if (set.tethered()) return;
     const Vec3 o = set.offset(t);
     const Vec3 v = set.velocity(t);
     for (size_t k = 0; k < set.members.size(); ++k) {
@@ -80,7 +98,7 @@ void place(const BoundarySet& set, Particles& p, double t) {
 void update_servos(BoundarySet& set, const Particles& p, double dt) {
     bool any = false;
     for (const AxisMotion& m : set.axis) any = any || m.servo.has_value();
-    if (!any) return;
+    if (!any || set.tethered()) return;
     const Vec3 f = set.total_force(p);
     for (int a = 0; a < 3; ++a) {
         if (!set.axis[a].servo) continue;
@@ -89,6 +107,36 @@ void update_servos(BoundarySet& set, const Particles& p, double dt) {
         s.speed = std::clamp(s.push * s.gain * error, -s.max_speed, s.max_speed);
         s.offset += s.speed * dt;
     }
+}
+
+void place_anchors(BoundarySet& set, const Particles& p, double t) {
+    const Index n = static_cast<Index>(set.members.size());
+    for (int a = 0; a < 3; ++a) {
+        AxisMotion& m = set.axis[a];
+        if (!m.servo || n == 0) continue;
+        // The springs pull the members with k (x0 + o - x) each: they carry push * load in
+        // total when o is the members' mean displacement plus push * load / (n k).
+        double moved = 0.0;
+        for (Index k = 0; k < n; ++k)
+            moved += p.x(a, set.members[static_cast<size_t>(k)]) - set.x0(a, k);
+        const double balanced =
+            moved / static_cast<double>(n) +
+            m.servo->push * m.servo->load / (static_cast<double>(n) * set.tether);
+        double prescribed = 0.0;
+        if (m.ramp) prescribed += m.ramp->displacement(t);
+        if (m.vibration) prescribed += m.vibration->displacement(t);
+        m.servo->offset = balanced - prescribed;
+        m.servo->speed = 0.0;  // placed, not driven
+    }
+    set.anchor_offset = set.offset(t);
+}
+
+void anchor(BoundarySet& set, const Particles& p, double t, std::vector<Tether>& out) {
+    place_anchors(set, p, t);
+    const Index n = static_cast<Index>(set.members.size());
+    for (Index k = 0; k < n; ++k)
+        out.push_back(Tether{set.members[static_cast<size_t>(k)], set.tether,
+                             set.x0.col(k) + set.anchor_offset});
 }
 
 }  // namespace gouge

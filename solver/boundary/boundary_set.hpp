@@ -9,8 +9,16 @@
 // where F is the force the rest of the system exerts on the set along the axis and `push` (+1 or
 // -1) the direction in which the external load acts. At rest F * push = -load: the set carries
 // exactly the load.
+//
+// A tethered set (tether > 0) is ESyS-Particle's driving plate bonded to its outer particles
+// (NRotBondedWallPrms): the members are free particles (they translate, they do not rotate), each
+// tied to its anchor x0 + offset(t) by a 3D spring of stiffness `tether`; the motion moves the
+// anchors (the plate). On a servo axis the anchors are placed before every force evaluation where
+// the springs carry exactly the load (ESyS's applyForceToWall: a massless plate in quasi-static
+// balance), so the servo has no gain. The set's force is then the springs' pull on the plate.
 
 #include "boundary/drive.hpp"
+#include "contact/tether_spring.hpp"
 #include "core/particles.hpp"
 
 #include <cstdint>
@@ -45,10 +53,16 @@ struct BoundarySet {
     // forces could only cancel in the set's total: a block made one rigid body costs only its
     // contacts with the rest.
     bool internal_forces = true;
+    double tether = 0.0;  // > 0: members tied to their anchors by springs of this stiffness
+    // state (tethered): the anchors' offset at the last force evaluation
+    Vec3 anchor_offset = Vec3::Zero();
+
+    bool tethered() const { return tether > 0.0; }
 
     Vec3 offset(double t) const;
     Vec3 velocity(double t) const;
-    // Sum of the forces on the members (the force the rest of the system exerts on the set).
+    // The force the rest of the system exerts on the set: the sum of the forces on the members,
+    // or, tethered, the springs' pull on the anchors at the last force evaluation.
     Vec3 total_force(const Particles& p) const;
     Vec3 mean_position(const Particles& p) const;
 };
@@ -57,14 +71,21 @@ struct BoundarySet {
 // Empty when no set does.
 std::vector<std::int32_t> rigid_bodies(const std::vector<BoundarySet>& sets, Index particle_count);
 
-// Makes the members prescribed (inv_mass = inv_inertia = 0) and records their reference positions.
+// Records the members' reference positions and makes them prescribed (inv_mass = inv_inertia = 0),
+// or, tethered, translating only (inv_inertia = 0, inv_mass = 1 / mass).
 void attach(BoundarySet& set, Particles& p);
-// Makes the current positions the reference positions and clears the motion's accumulated state
-// (x0 + offset(t) becomes the new x0, bit for bit the positions the members have now).
-void rebase(BoundarySet& set, const Particles& p);
+// Makes the current positions (time t) the reference positions and clears the motion's
+// accumulated state (x0 + offset(t) becomes the new x0, bit for bit the positions the members
+// have now; tethered: the anchors' positions, placed for t as the next step would place them).
+void rebase(BoundarySet& set, const Particles& p, double t);
 // Places the members at time t and gives them the drive's velocity; zero angular velocity.
+// Nothing for a tethered set (its members are integrated).
 void place(const BoundarySet& set, Particles& p, double t);
-// Advances the servos of the set by one step from the current forces.
+// Advances the servos of the set by one step from the current forces (not tethered).
 void update_servos(BoundarySet& set, const Particles& p, double dt);
+// Tethered: places the anchors for time t from the members' positions (balancing the load on
+// each servo axis: set.anchor_offset) and appends one Tether per member, in member order.
+void place_anchors(BoundarySet& set, const Particles& p, double t);
+void anchor(BoundarySet& set, const Particles& p, double t, std::vector<Tether>& out);
 
 }  // namespace gouge

@@ -7,25 +7,32 @@
 
 namespace gouge {
 
-// Velocity ramped smoothly from 0 at t_start to v0 at t_start + ramp_time, then held:
-//   v(t) = v0 (1 - cos(pi s)) / 2,  s = (t - t_start) / ramp_time in [0, 1].
+// Velocity ramped smoothly from v_initial (0 unless a patch says otherwise) at t_start to v0 at
+// t_start + ramp_time, then held:
+//   v(t) = v_initial + (v0 - v_initial) (1 - cos(pi s)) / 2,  s = (t - t_start) / ramp_time in [0,
+//   1].
+// A start from the speed a set already has keeps a set on springs (a tethered plate) from being
+// jerked; with v_initial = 0 the arithmetic is that of a ramp from rest, bit for bit.
 struct VelocityRamp {
     double v0 = 0.0;
     double t_start = 0.0;
     double ramp_time = 0.0;
+    double v_initial = 0.0;
 
     double velocity(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0) return 0.0;
+        if (s <= 0.0) return v_initial;
         if (s >= ramp_time) return v0;
-        return 0.5 * v0 * (1.0 - std::cos(std::numbers::pi * s / ramp_time));
+        return v_initial +
+               0.5 * (v0 - v_initial) * (1.0 - std::cos(std::numbers::pi * s / ramp_time));
     }
     double displacement(double t) const {
         const double s = t - t_start;
-        if (s <= 0.0) return 0.0;
-        if (s >= ramp_time) return v0 * (s - 0.5 * ramp_time);
-        return 0.5 * v0 *
-               (s - ramp_time / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_time));
+        if (s <= 0.0) return v_initial * s;
+        if (s >= ramp_time) return v_initial * s + (v0 - v_initial) * (s - 0.5 * ramp_time);
+        return v_initial * s +
+               0.5 * (v0 - v_initial) *
+                   (s - ramp_time / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_time));
     }
 };
 

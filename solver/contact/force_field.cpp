@@ -257,7 +257,7 @@ void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, co
                       const PairList& pairs, const ForceWorkspace& ws) {
     // Stage by stage over the range, each stage a loop the compiler can vectorise; every
     // particle still sees the canonical order of additions: partner shares + own sum, bonds,
-    // the walls in their order, damping.
+    // the walls in their order, the tether, damping.
     double* __restrict f = p.f.data();
     double* __restrict t = p.torque.data();
     if (ws.direct) {
@@ -308,6 +308,11 @@ void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, co
             const double wall_scale = radius_scaling ? std::numbers::pi * radius[i] : 1.0;
             f[3 * i + a] += evaluate(w, x[3 * i + a], radius[i], wall_scale);
         }
+    }
+    for (const Tether& th : ff.tethers) {
+        const Index i = th.particle;
+        if (i < lo || i >= hi) continue;
+        for (int c = 0; c < 3; ++c) f[3 * i + c] += tether_force(th.k, th.anchor[c], x[3 * i + c]);
     }
     // Damping: viscous drag, then local damping, on free particles (spin on rotating ones).
     const double* __restrict v = p.v.data();

@@ -1,10 +1,11 @@
 #pragma once
-// Everything that produces forces: pair contacts (one material per pair of kinds), bonds, walls
-// and optional viscous damping; and the loops that evaluate them.
+// Everything that produces forces: pair contacts (one material per pair of kinds), bonds, walls,
+// tethers and optional damping; and the loops that evaluate them.
 //
 // Determinism: each pair's and each bond's force is computed on its own. A particle's force is
 // always summed in one order: its partner shares (the pairs where it is the partner, ascending),
-// plus its owner sum (its own pairs, in pair order), then its bonds, the walls and the damping.
+// plus its owner sum (its own pairs, in pair order), then its bonds, the walls, its tether and the
+// damping.
 // On several threads the partner shares are stored per pair and summed by each particle after a
 // barrier; on one thread they are summed as the pairs are evaluated (the same additions in the
 // same order, without the per-pair arrays). No atomics, no thread-order reductions: the result is
@@ -13,6 +14,7 @@
 #include "contact/bonds.hpp"
 #include "contact/elastic_wall.hpp"
 #include "contact/hooke_cundall_strack.hpp"
+#include "contact/tether_spring.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "neighbor/pair_list.hpp"
@@ -37,6 +39,9 @@ struct ForceField {
     std::array<HookeCundallStrack, kind_count * kind_count> material{};  // by material_row()
     std::array<std::string, kind_count * kind_count> law_name{};         // as the scene named it
     std::vector<ElasticWall> walls;
+    // At most one per particle. Set before every evaluation by the
+    // simulation from its tethered boundary sets (their anchors move with the set's motion).
+    std::vector<Tether> tethers;
     StiffnessScaling scaling = StiffnessScaling::none;
     double damping = 0.0;  // viscous drag coefficient nu: F = -nu m v, M = -nu I w
     // Cundall's local damping alpha: each component of F (M) loses alpha |F_c| against the
@@ -76,7 +81,8 @@ void compute_forces(Particles& p, const ForceField& ff, const Bonds& bonds, Pair
 void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWorkspace& ws);
 void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                          double dt, ForceWorkspace& ws);
-// Particles [lo, hi): partner shares + own sum, bonds, walls, damping, into p.f / p.torque.
+// Particles [lo, hi): partner shares + own sum, bonds, walls, tethers, damping, into p.f /
+// p.torque.
 void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, const Bonds& bonds,
                       const PairList& pairs, const ForceWorkspace& ws);
 

@@ -19,13 +19,17 @@ StabilityEstimate Simulation::stability() const {
     est.estimate_dt = std::numeric_limits<double>::infinity();
     const double rmax = p.size() > 0 ? p.radius.maxCoeff() : 0.0;
     std::vector<int> bond_count(static_cast<size_t>(p.size()), 0);
+    std::vector<double> tether(static_cast<size_t>(p.size()), 0.0);
+    for (const BoundarySet& s : sets)
+        for (Index i : s.members) tether[static_cast<size_t>(i)] = s.tether;
     for (Index b = 0; b < bonds.size(); ++b) {
         ++bond_count[static_cast<size_t>(bonds.i[b])];
         ++bond_count[static_cast<size_t>(bonds.j[b])];
     }
     for (Index i = 0; i < p.size(); ++i) {
         if (p.inv_mass[i] == 0.0) continue;  // a prescribed particle cannot go unstable
-        const double k = ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds);
+        const double k = std::max(ff.max_stiffness(p.group[i].kind, p.radius[i], rmax, bonds),
+                                  tether[static_cast<size_t>(i)]);
         if (k <= 0.0) continue;
         const double t = std::sqrt(p.mass[i] / k);
         if (t < est.critical_dt) {
@@ -67,10 +71,17 @@ void Simulation::prepare(const Mat3X* x_at_build) {
     pairs = std::move(fresh);
     if (integrator == Integrator::velocity_verlet && !forces_current) {
         // Fresh start: the initial forces, with dt = 0 so that no shear spring advances.
+        anchor_tethers();
         compute_forces(p, ff, bonds, pairs, 0.0, ws);
         forces_current = true;
         if (step % sample_every == 0) sample();
     }
+}
+
+void Simulation::anchor_tethers() {
+    ff.tethers.clear();
+    for (BoundarySet& s : sets)
+        if (s.tethered()) anchor(s, p, time(), ff.tethers);
 }
 
 bool Simulation::dense(double t) const {
@@ -92,6 +103,7 @@ void Simulation::sample_final_state() {
     // states then no longer say which histories are zero: `unknown` lets the next evaluation
     // zero every open pair, as the uninterrupted run has them.
     const std::vector<ShearHistory> saved = pairs.history;
+    anchor_tethers();
     compute_forces(p, ff, bonds, pairs, dt, ws);
     pairs.history = saved;
     sample();
@@ -172,6 +184,7 @@ void Simulation::fused_euler_step(bool take_sample) {
     // kick, as the unfused step takes it (the servos, which it reads, move after the region).
     const Index n = p.size();
     const StepCheck check(speed_limit, pairs.skin);
+    anchor_tethers();
     size_workspace(pairs, bonds, n, ws);
     Index bad = -1;
     bool rebuild = false;
@@ -267,11 +280,13 @@ void Simulation::advance(std::int64_t steps,
             ++step;
             for (const BoundarySet& b : sets) place(b, p, time());
             check_and_maybe_rebuild();
+            anchor_tethers();
             compute_forces(p, ff, bonds, pairs, dt, ws);
             for (BoundarySet& b : sets) update_servos(b, p, dt);
             integrate_after_force(integrator, p, dt);
             if (step % sample_every == 0 || dense(time())) sample();
         } else {
+            anchor_tethers();
             compute_forces(p, ff, bonds, pairs, dt, ws);
             if (take_sample) sample();
             for (BoundarySet& b : sets) update_servos(b, p, dt);

@@ -83,6 +83,9 @@ public:
 
 private:
     PairExclusions exclusions;  // bonded pairs and rigid bodies, computed once in prepare()
+    // Places the anchors of the tethered sets for the current positions and time, into
+    // ff.tethers: before every force evaluation.
+    void anchor_tethers();
     void sample();
     void sample_final_state();
     bool dense(double t) const;

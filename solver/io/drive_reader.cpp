@@ -13,7 +13,7 @@ namespace gouge {
 using nlohmann::json;
 
 void read_motion(JsonReader& r, const json& set, const std::string& path, int axis, AxisMotion& m,
-                 double area, double now) {
+                 double area, double now, bool tethered) {
     const std::string ax = axis == 0 ? "x" : axis == 1 ? "y" : "z";
     if (!set.contains(ax)) return;
     const json& a = set.at(ax);
@@ -22,13 +22,19 @@ void read_motion(JsonReader& r, const json& set, const std::string& path, int ax
         if (a.get<std::string>() != "fixed") r.error(p, a, "must be \"fixed\" or an object");
         return;
     }
-    if (!r.object(a, p, {"velocity", "ramp_time", "start", "vibration", "servo"})) return;
+    if (!r.object(a, p,
+                  {"velocity", "initial_velocity", "ramp_time", "start", "vibration", "servo"}))
+        return;
     if (a.contains("velocity")) {
         VelocityRamp v;
         v.v0 = r.number(a, p, "velocity", std::nullopt);
+        v.v_initial = r.number(a, p, "initial_velocity", 0.0);
         v.ramp_time = r.number(a, p, "ramp_time", 0.0, non_negative("t0"));
         v.t_start = r.number(a, p, "start", now);
         m.ramp = v;
+    } else if (a.contains("initial_velocity")) {
+        r.error(p + "/initial_velocity", a.at("initial_velocity"),
+                "needs \"velocity\": the speed the ramp goes to");
     }
     if (a.contains("vibration")) {
         const json& v = a.at("vibration");
@@ -46,15 +52,27 @@ void read_motion(JsonReader& r, const json& set, const std::string& path, int ax
     if (a.contains("servo")) {
         const json& s = a.at("servo");
         const std::string sp = p + "/servo";
+        for (const char* key : {"gain", "max_speed"})
+            if (tethered && s.is_object() && s.contains(key))
+                r.error(sp + "/" + key, s.at(key),
+                        "not for a tethered set: its servo places the anchors where the springs "
+                        "carry the load, every step");
         if (r.object(s, sp, {"stress", "push", "gain", "max_speed"})) {
             Servo sv;
             sv.load = r.number(s, sp, "stress", std::nullopt, non_negative("M0/(L0 t0^2)")) * area;
             sv.push = r.string(s, sp, "push", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
-            sv.gain = r.number(s, sp, "gain", std::nullopt, positive("L0/(t0 force)"));
-            sv.max_speed = r.number(s, sp, "max_speed", 0.1, positive("L0/t0"));
+            if (!tethered) {
+                sv.gain = r.number(s, sp, "gain", std::nullopt, positive("L0/(t0 force)"));
+                sv.max_speed = r.number(s, sp, "max_speed", 0.1, positive("L0/t0"));
+            }
             m.servo = sv;
         }
     }
+}
+
+double read_tether(JsonReader& r, const json& set, const std::string& path) {
+    if (!set.contains("tether")) return 0.0;
+    return r.number(set, path, "tether", std::nullopt, positive("force/L0"));
 }
 
 namespace {
@@ -128,7 +146,7 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "x", "y", "z"})) continue;
+        if (!r.object(s, sp, {"name", "tether", "x", "y", "z"})) continue;
         if (!s.contains("name")) {
             r.error(sp, "needs a \"name\": the boundary set to drive");
             continue;
@@ -143,9 +161,17 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
             continue;
         }
         BoundarySet b = sim.sets[index];
+        if (const double stiffness = read_tether(r, s, sp); stiffness > 0.0) {
+            if (!b.internal_forces)
+                r.error(sp + "/tether", s.at("tether"),
+                        "set \"" + name +
+                            "\" is one rigid body (internal_forces false): its members cannot "
+                            "be tethered apart");
+            b.tether = stiffness;
+        }
         for (int a = 0; a < 3; ++a) {
             b.axis[a] = AxisMotion{};
-            read_motion(r, s, sp, a, b.axis[a], sim.observe.area, sim.time());
+            read_motion(r, s, sp, a, b.axis[a], sim.observe.area, sim.time(), b.tethered());
         }
         replaced.emplace_back(index, std::move(b));
     }
@@ -154,10 +180,13 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
         windows = read_windows(r, patch.at("dense_windows"), "/dense_windows");
     r.finish();
     for (auto& [index, b] : replaced) {
-        rebase(sim.sets[index], sim.p);
+        rebase(sim.sets[index], sim.p, sim.time());
         const Mat3X x0 = sim.sets[index].x0;
+        const bool tethered_now = b.tethered() && !sim.sets[index].tethered();
         sim.sets[index] = std::move(b);
         sim.sets[index].x0 = x0;
+        sim.sets[index].anchor_offset.setZero();
+        if (tethered_now) attach(sim.sets[index], sim.p);  // free the members: x0 = positions
     }
     for (const auto& w : windows) sim.dense_windows.push_back(w);
     if (nudge.particle >= 0) sim.p.x.col(nudge.particle) += nudge.dx;

@@ -8,7 +8,9 @@
 // new motion starts exactly where the old one left the set; axes not given are then fixed. A
 // velocity ramp's "start" defaults to the current time. "nudge": {"particle": ID, "first_gouge"
 // or "loaded_gouge", "dx": d, "dy": d, "dz": d} moves one free particle once, when the patch is
-// applied (|d| <= 1e-3 L0): a twin of a run, differing from it at round-off level.
+// applied (|d| <= 1e-3 L0): a twin of a run, differing from it at round-off level. A set given
+// "tether": k becomes (or stays) tethered with that stiffness: its members, placed until now,
+// are from then on free particles on springs to their anchors (boundary/boundary_set.hpp).
 
 #include "engine/simulation.hpp"
 #include "io/json_reader.hpp"
@@ -21,10 +23,13 @@
 
 namespace gouge {
 
-// Reads set[axis] ("x", "y", "z"): "fixed" or {"velocity", "ramp_time", "start", "vibration",
-// "servo"}. Servo stresses are converted to loads with `area`.
+// Reads set[axis] ("x", "y", "z"): "fixed" or {"velocity", "initial_velocity", "ramp_time",
+// "start", "vibration", "servo"}. Servo stresses are converted to loads with `area`. The servo of a
+// tethered set places its anchors in balance each step: it takes no "gain" or "max_speed".
 void read_motion(JsonReader& r, const nlohmann::json& set, const std::string& path, int axis,
-                 AxisMotion& m, double area, double now);
+                 AxisMotion& m, double area, double now, bool tethered = false);
+// A set's "tether" (spring stiffness, > 0), or 0 when it has none.
+double read_tether(JsonReader& r, const nlohmann::json& set, const std::string& path);
 
 // A list of [begin, end] time windows (sampled at every step).
 std::vector<std::pair<double, double>> read_windows(JsonReader& r, const nlohmann::json& windows,

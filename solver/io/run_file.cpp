@@ -5,6 +5,7 @@
 #include "io/xdmf.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fcntl.h>
@@ -42,13 +43,17 @@ Provenance current_provenance(const json& scene, std::string run_id) {
 
 namespace {
 
-// Motion of one axis as 17 doubles: ramp (flag, v0, t_start, ramp_time), vibration (flag, A, f0,
-// tau, duration, t_prime), servo (flag, load, push, gain, max_speed, offset, speed).
-constexpr size_t motion_width = 17;
+// Motion of one axis as 18 doubles: ramp (flag, v0, t_start, ramp_time), vibration (flag, A, f0,
+// tau, duration, t_prime), servo (flag, load, push, gain, max_speed, offset, speed), the ramp's
+// initial speed (from version 4; files before have the first 17).
+constexpr size_t motion_width = 18, motion_width_before_4 = 17;
 
 void pack_motion(const AxisMotion& m, double* o) {
     o[0] = m.ramp ? 1 : 0;
-    if (m.ramp) o[1] = m.ramp->v0, o[2] = m.ramp->t_start, o[3] = m.ramp->ramp_time;
+    if (m.ramp) {
+        o[1] = m.ramp->v0, o[2] = m.ramp->t_start, o[3] = m.ramp->ramp_time;
+        o[17] = m.ramp->v_initial;
+    }
     o[4] = m.vibration ? 1 : 0;
     if (m.vibration) {
         o[5] = m.vibration->amplitude, o[6] = m.vibration->frequency, o[7] = m.vibration->tau;
@@ -61,9 +66,9 @@ void pack_motion(const AxisMotion& m, double* o) {
     }
 }
 
-AxisMotion unpack_motion(const double* o) {
+AxisMotion unpack_motion(const double* o, size_t width) {
     AxisMotion m;
-    if (o[0] != 0) m.ramp = VelocityRamp{o[1], o[2], o[3]};
+    if (o[0] != 0) m.ramp = VelocityRamp{o[1], o[2], o[3], width > 17 ? o[17] : 0.0};
     if (o[4] != 0) m.vibration = Vibration{o[5], o[6], o[7], o[8], o[9]};
     if (o[10] != 0) m.servo = Servo{o[11], o[12], o[13], o[14], o[15], o[16]};
     return m;
@@ -211,6 +216,7 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
             h5::make_group(f, g);
             h5::attr(f, g, "name", bs.name);
             h5::attr(f, g, "internal_forces", static_cast<std::int64_t>(bs.internal_forces));
+            if (bs.tethered()) h5::attr(f, g, "tether", bs.tether);
             std::vector<Id> ids;
             for (Index i : bs.members) ids.push_back(p.id[i]);
             h5::write(f, g + "/members", ids.data(), ids.size());
@@ -413,11 +419,17 @@ RestoredRun read_run_file(const std::string& path) {
         // (absent from files written before sets could leave their internal forces out)
         bs.internal_forces =
             !h5::has_attr(f, g, "internal_forces") || h5::attr_int64(f, g, "internal_forces") != 0;
+        bs.tether = h5::has_attr(f, g, "tether") ? h5::attr_double(f, g, "tether") : 0.0;
+        if (!(bs.tether >= 0.0) || !std::isfinite(bs.tether))
+            throw CorruptFileError(path + ": " + g + ": tether stiffness " +
+                                   std::to_string(bs.tether) + " is not a finite number >= 0");
         for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
         mat((g + "/x0").c_str(), bs.x0, static_cast<Index>(bs.members.size()));
         const auto motion = h5::read_double(f, g + "/motion");
-        need(motion.size(), 3 * motion_width, (g + "/motion").c_str());
-        for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * motion_width);
+        const size_t width =
+            motion.size() == 3 * motion_width_before_4 ? motion_width_before_4 : motion_width;
+        need(motion.size(), 3 * width, (g + "/motion").c_str());
+        for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * width, width);
         sim.sets.push_back(std::move(bs));
     }
 

@@ -18,8 +18,10 @@ namespace gouge {
 
 // Version 2 (2026-12-16): /forcefield/local_damping and /forcefield/restitution. Version-1 files
 // are read (no local damping, no dashpots). Version 3 (2026-12-16): /series/kinetic_energy_bulk;
-// older files read it as NaN over their samples.
-inline constexpr std::int64_t run_file_format_version = 3;
+// older files read it as NaN over their samples. Version 4 (2026-12-18): a velocity ramp's
+// initial speed (the 18th column of /boundary/k/motion; older files: 0) and a tethered set's
+// `tether` attribute.
+inline constexpr std::int64_t run_file_format_version = 4;
 inline constexpr std::int64_t oldest_readable_run_file_version = 1;
 
 struct Provenance {

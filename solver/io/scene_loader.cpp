@@ -291,10 +291,16 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     for (size_t k = 0; sets.is_array() && k < sets.size(); ++k) {
         const std::string sp = "/boundary_sets/" + std::to_string(k);
         const json& s = sets[k];
-        if (!r.object(s, sp, {"name", "select", "x", "y", "z", "internal_forces"})) continue;
+        if (!r.object(s, sp, {"name", "select", "x", "y", "z", "internal_forces", "tether"}))
+            continue;
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
         bs.internal_forces = r.boolean(s, sp, "internal_forces", true);
+        bs.tether = read_tether(r, s, sp);
+        if (bs.tethered() && !bs.internal_forces)
+            r.error(sp + "/tether", s.at("tether"),
+                    "a tethered set's members move apart: it cannot also be one rigid body "
+                    "(internal_forces false)");
         if (sim.set_index(bs.name) >= 0)
             r.error(sp + "/name", s.value("name", json()), "must be unique");
         const json sel = s.value("select", json::object());
@@ -348,7 +354,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
             }
             if (bs.members.empty() && r.ok()) r.error(selp, sel, "selects no particle");
         }
-        for (int a = 0; a < 3; ++a) read_motion(r, s, sp, a, bs.axis[a], area, 0.0);
+        for (int a = 0; a < 3; ++a) read_motion(r, s, sp, a, bs.axis[a], area, 0.0, bs.tethered());
         sim.sets.push_back(std::move(bs));
     }
     if (out.settle && stress_set.empty())

@@ -82,6 +82,43 @@ INSTANTIATE_TEST_SUITE_P(IntegratorsAndThreads, Restart,
                                            Case{Integrator::velocity_verlet, 1, 2},
                                            Case{Integrator::velocity_verlet, 2, 2}));
 
+// A tethered plate under load (ESyS-Particle's driving sheet): the members are free particles
+// on springs, the anchors placed from their positions every step, so a restart continues bit for
+// bit, on one thread or two.
+TEST(Restart, ATetheredPlateUnderLoadContinuesBitForBit) {
+    auto tethered = [] {
+        Simulation s = sheared_packing();
+        BoundarySet& top = s.sets[0];
+        top.tether = 1e6;
+        attach(top, s.p);  // the members become free
+        Servo servo;
+        servo.load = 20.0 * s.observe.area;
+        servo.push = -1.0;
+        top.axis[1].servo = servo;
+        s.prepare();
+        return s;
+    };
+    const int n = 500;
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        Simulation straight = tethered();
+        straight.advance(2 * n);
+        Simulation first = tethered();
+        first.advance(n);
+        const std::string path = temp_file("tethered.h5");
+        write_run_file(path, first, nlohmann::json::object(), current_provenance({}));
+        RestoredRun restored = read_run_file(path);
+        EXPECT_EQ(restored.sim.sets[0].tether, 1e6);
+        EXPECT_GT(restored.sim.p.inv_mass[restored.sim.sets[0].members.front()], 0.0);
+        restored.sim.advance(n);
+        expect_same_run(straight, restored.sim);
+        // the plate carries the load at every sample
+        for (double sigma : straight.series.column("normal_stress"))
+            ASSERT_NEAR(sigma, 20.0, 1e-8 * 20.0);
+    }
+    omp_set_num_threads(omp_get_num_procs());
+}
+
 // The skin is a speed setting: the list holds more or fewer pairs that do not touch and is
 // rebuilt more or less often, but every touching pair is in it and each particle sums its
 // touching pairs in one order, so the run is the same bit for bit, also when the skin changes
@@ -230,6 +267,56 @@ TEST(Fork, AZeroAmplitudePatchEqualsTheParentAndANudgedOneIsATwin) {
         EXPECT_LT((parent.p.x - twin.sim.p.x).cwiseAbs().maxCoeff(), 1e-6) << who;
     }
     omp_set_num_threads(omp_get_num_procs());
+}
+
+// A drive patch can tether a set that was placed rigidly until then (how the cross-code check
+// gives gouge ESyS-Particle's driving sheet): its members stay where they are and become free,
+// and its servo carries the load from the first step.
+TEST(Fork, APatchTethersARigidSetWhereItStands) {
+    const std::string path = temp_file("tether_patch.h5");
+    parent_of_fork(path, 0);
+    RestoredRun fork = read_run_file(path);
+    const Mat3X before = fork.sim.p.x;
+    const nlohmann::json patch = {{"boundary_sets",
+                                   {{{"name", "top"},
+                                     {"tether", 1e6},
+                                     {"x", {{"velocity", 0.5}}},
+                                     {"y", {{"servo", {{"stress", 20.0}, {"push", "-"}}}}}}}}};
+    apply_drive_patch(fork.sim, patch, "patch.json");
+    const BoundarySet& top = fork.sim.sets[0];
+    EXPECT_TRUE(bitwise_equal(fork.sim.p.x, before));
+    for (size_t k = 0; k < top.members.size(); ++k) {
+        const Index i = top.members[k];
+        ASSERT_EQ(fork.sim.p.inv_mass[i], 1.0 / fork.sim.p.mass[i]);
+        ASSERT_TRUE(top.x0.col(static_cast<Index>(k)) == fork.sim.p.x.col(i));
+    }
+    const std::size_t had = fork.sim.series.rows();
+    fork.sim.advance(200);
+    const auto& sigma = fork.sim.series.column("normal_stress");
+    for (std::size_t r = had; r < sigma.size(); ++r) ASSERT_NEAR(sigma[r], 20.0, 1e-8 * 20.0);
+}
+
+TEST(Fork, ATetheredServoWithAGainOrARigidBodyTetherIsRefused) {
+    const nlohmann::json gain = {
+        {"boundary_sets",
+         {{{"name", "top"},
+           {"tether", 1e6},
+           {"y", {{"servo", {{"stress", 20.0}, {"push", "-"}, {"gain", 1e-6}}}}}}}}};
+    const nlohmann::json rigid = {{"boundary_sets", {{{"name", "top"}, {"tether", 1e6}}}}};
+    for (const auto& [patch, where] : {std::pair{gain, "/boundary_sets/0/y/servo/gain"},
+                                       std::pair{rigid, "/boundary_sets/0/tether"}}) {
+        Simulation sim = sheared_packing();
+        sim.sets[0].internal_forces = patch == rigid ? false : true;
+        sim.prepare();
+        try {
+            apply_drive_patch(sim, patch, "patch.json");
+            ADD_FAILURE() << patch.dump();
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(std::string("patch.json: ") + where),
+                      std::string::npos)
+                << e.what();
+        }
+    }
 }
 
 TEST(Fork, ANudgeOfAPrescribedOrMissingParticleIsRefused) {

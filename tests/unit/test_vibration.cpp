@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace gouge;
 
@@ -60,6 +61,35 @@ TEST(VelocityRamp, RampsSmoothlyAndIntegratesExactly) {
     for (; t < 5.0 - 1e-12; t += h) x += 0.5 * h * (r.velocity(t) + r.velocity(t + h));
     EXPECT_NEAR(r.displacement(5.0), x, 1e-10);
     EXPECT_NEAR(r.displacement(5.0), 0.004 * (4.0 - 1.0), 1e-15);
+}
+
+// From a speed to another (how the cross-code check slows a tethered plate from 0.2 to 0.004):
+// continuous in speed at both ends, the displacement its integral; from rest, the same bits as
+// a ramp that does not name its initial speed.
+TEST(VelocityRamp, FromASpeedToAnotherIsContinuousAndIntegratesExactly) {
+    const VelocityRamp r{0.004, 1.0, 0.1, 0.2};
+    EXPECT_EQ(r.velocity(1.0), 0.2);
+    EXPECT_NEAR(r.velocity(1.0 + 1e-9), 0.2, 1e-12);
+    EXPECT_NEAR(r.velocity(1.05), 0.102, 1e-15);
+    EXPECT_NEAR(r.velocity(1.1 - 1e-9), 0.004, 1e-12);
+    EXPECT_EQ(r.velocity(2.0), 0.004);
+    double x = 0, t = 1.0;
+    const double h = 1e-5;
+    for (; t < 2.0 - 1e-12; t += h) x += 0.5 * h * (r.velocity(t) + r.velocity(t + h));
+    EXPECT_NEAR(r.displacement(2.0), x, 1e-11);
+    EXPECT_NEAR(r.displacement(2.0), 0.2 * 0.05 + 0.004 * 0.05 + 0.004 * 0.9, 1e-15);
+    // From rest: the formulas of a ramp from rest, bit for bit (what every run before had).
+    const double v0 = 0.004, t0 = 1.0, T = 0.1, pi = std::numbers::pi;
+    const VelocityRamp from_rest{v0, t0, T};
+    for (double t1 : {1.03, 1.07, 3.0}) {
+        const double s1 = t1 - t0;
+        const bool held = s1 >= T;
+        EXPECT_EQ(from_rest.velocity(t1), held ? v0 : 0.5 * v0 * (1.0 - std::cos(pi * s1 / T)));
+        EXPECT_EQ(from_rest.displacement(t1),
+                  held ? v0 * (s1 - 0.5 * T) : 0.5 * v0 * (s1 - T / pi * std::sin(pi * s1 / T)));
+    }
+    EXPECT_EQ(from_rest.velocity(0.5), 0.0);
+    EXPECT_EQ(from_rest.displacement(0.5), 0.0);
 }
 
 }  // namespace
