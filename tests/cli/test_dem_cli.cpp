@@ -164,18 +164,27 @@ TEST_F(DemCli, AStopSignalEndsTheRunCleanlyWithoutItsOutput) {
     const std::string scene = scene_file(s);
     for (const char* sig : {"INT", "TERM"}) {
         const fs::path out = dir / (std::string("stopped_") + sig + ".h5");
-        const auto t0 = std::chrono::steady_clock::now();
-        const CommandResult r =
-            run_command("timeout --preserve-status -s " + std::string(sig) + " 1.5 " + dem +
-                        " run " + scene + " --out " + out.string() +
-                        // one checkpoint early (even on a loaded machine), then every 0.5 t0
-                        " --checkpoint-at 0.002 --checkpoint-every 0.5");
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // The signal comes once the first checkpoint is written (a loaded machine may take a
+        // while to get there); the shell reports how long the stop took after it, and a run
+        // that does not stop is killed after 2 minutes.
+        const std::string first = (dir / (std::string("stopped_") + sig + "_")).string();
+        const CommandResult r = run_command(
+            "timeout -s KILL 120 sh -c '" + dem + " run " + scene + " --out " + out.string() +
+            " --checkpoint-at 0.002 --checkpoint-every 0.5 & p=$!; i=0; "
+            "until ls " +
+            first +
+            "*.h5 >/dev/null 2>&1 || [ $i -ge 1200 ]; do sleep 0.05; "
+            "i=$((i+1)); done; t1=$(date +%s%N); kill -" +
+            sig +
+            " $p; wait $p; s=$?; "
+            "echo stop_ns $(( $(date +%s%N) - t1 )); exit $s'");
+        const size_t at = r.out.find("stop_ns ");
+        ASSERT_NE(at, std::string::npos) << r.out;
+        const double seconds = std::stod(r.out.substr(at + 8)) * 1e-9;
         EXPECT_EQ(r.exit_code, std::string(sig) == "INT" ? 130 : 143) << r.out;
         EXPECT_NE(r.out.find(std::string("stopped by SIG") + sig), std::string::npos) << r.out;
         EXPECT_NE(r.out.find("not written"), std::string::npos) << r.out;
-        EXPECT_LT(seconds, 5.0);
+        EXPECT_LT(seconds, 5.0);  // between two steps: promptly
         EXPECT_FALSE(fs::exists(out));
         int checkpoints = 0;
         for (const auto& e : fs::directory_iterator(dir)) {
