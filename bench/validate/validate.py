@@ -248,21 +248,47 @@ def nudged_layer(meta, workdir):
     return dict(meta, file=path, nudge={"particle": pid, "dx": NUDGE_DX})
 
 
-def shear_patch(v, ramp):
+def tether_stiffness(meta, convention):
+    """The spring ESyS-Particle puts between its driving wall and each particle of the driver's
+    outer sheet (its wall bond, pi r K_DRIVE_BOND, softened with the mass under mass r^3): what
+    gouge's tethered driver gives the same sheet."""
+    radius = {r[0]: r[4] for r in peers.read_particle_file(meta["file"])}
+    radii = {radius[i] for i in meta["driver_outer"]}
+    if len(radii) != 1:
+        raise RuntimeError("the driver's outer sheet has %d radii; one expected" % len(radii))
+    soften = R3_MASS_RATIO if convention == "esys-default" else 1.0
+    return math.pi * radii.pop() * K_DRIVE_BOND * soften
+
+
+def shear_patch(v, ramp, tether=None, v_before=0.0):
+    """The shear stage's patch at speed V, ramped from v_before; with `tether`, the driver's
+    outer sheet on springs of that stiffness to a plate that carries the load exactly
+    (ESyS-Particle's driving sheet)."""
     patch = json.load(open(os.path.join(ROOT, "campaigns", "scenes", "shear_40MPa.json")))
     patch["description"] = "cross-code check: constant load, V = %g" % v
     for bset in patch["boundary_sets"]:
         if bset["name"] == "driver_outer":
             bset["x"] = {"velocity": v, "ramp_time": ramp}
+            if v_before:
+                bset["x"]["initial_velocity"] = v_before
+            if tether:
+                bset["tether"] = tether
+                servo = bset["y"]["servo"]
+                bset["y"]["servo"] = {"stress": servo["stress"], "push": servo["push"]}
     return patch
 
 
 def run_gouge_load(args, meta, convention, phases, every, out_dir):
     """One restart per phase, each from the previous one's run file."""
     start = meta["base"]
+    tether = tether_stiffness(meta, convention) if args.driver == "tethered" else None
     for k, (v, steps) in enumerate(phases):
         patch = os.path.join(out_dir, "patch%d.json" % k)
-        body = shear_patch(v, args.ramp)
+        # A plate on undamped springs stopped at once rings for the rest of the run (ESyS's wall
+        # had the same): the tethered plate goes from the previous speed to the next, as ESyS's.
+        v_before = phases[k - 1][0] if k > 0 and (tether or args.speed_change == "continuous") \
+            else 0.0
+        body = shear_patch(v, args.ramp, tether, v_before)
         if k == 0 and "nudge" in meta:
             body["nudge"] = meta["nudge"]
         json.dump(body, open(patch, "w"), indent=1)
@@ -331,12 +357,60 @@ def run_esys_load(args, meta, convention, phases, every, out_dir):
     return series, np.array([])
 
 
+FAST_WINDOW = 17  # samples: the running mean that the fast fluctuation of mu is taken about
+
+
+def fast_fluctuation(mu):
+    """The fast fluctuation of mu: the root of the median squared residual about its running
+    mean over FAST_WINDOW samples (the median keeps the slips out). A driving sheet on undamped
+    springs shows here: its oscillation is in the force the wall measures."""
+    k = FAST_WINDOW
+    if len(mu) < 3 * k:
+        return math.nan
+    residual = (mu - np.convolve(mu, np.ones(k) / k, mode="same"))[k:-k]
+    return float(np.sqrt(np.median(residual ** 2)))
+
+
+SMOOTH_WINDOW = 9  # samples (0.027 t0 at 200 steps a sample): shorter than a slip's 0.05 t0
+
+
+def smoothed(t, mu):
+    """mu and its times under a centred running mean of SMOOTH_WINDOW samples. A driving sheet on
+    undamped springs (ESyS-Particle's, gouge's tethered one) rings every ~9 steps; sampled every
+    200 steps that is noise of ~5e-3 in mu, whose swings past 0.01 the slip rule would join into
+    one slip as long as the phase. Averaged over 9 samples it falls to ~1/6 of the rule's drop."""
+    k = SMOOTH_WINDOW // 2
+    mean = np.convolve(mu, np.ones(SMOOTH_WINDOW) / SMOOTH_WINDOW, mode="same")
+    return t[k:len(t) - k], mean[k:len(mu) - k]
+
+
+def phase_regimes(series, first, last):
+    """The slip statistics of a phase (steps (first, last]): on mu as sampled, and smoothed."""
+    sel = (series["step"] > first) & (series["step"] <= last)
+    t, mu = series["step"][sel] * peers.DT, -series["fx"][sel] / series["fy"][sel]
+    ts, mus = smoothed(t, mu)
+    k = SMOOTH_WINDOW // 2
+    return (regime.summary(t, mu, series["ke"][sel]),
+            regime.summary(ts, mus, series["ke"][sel][k:len(mu) - k]))
+
+
+def second_half(series, first, last):
+    """Indices of the second half of the samples in steps (first, last]."""
+    rows = np.nonzero((series["step"] > first) & (series["step"] <= last))[0]
+    return rows[len(rows) // 2:]
+
+
+def phase_mu(series, first, last):
+    """mu over the second half of the samples in steps (first, last]."""
+    half = second_half(series, first, last)
+    return -series["fx"][half] / series["fy"][half]
+
+
 def statistics(series, ke_final, gouge_count, area, first, last):
     """Statistics over the second half of the samples in steps (first, last], block-average
     error bars."""
-    rows = np.nonzero((series["step"] > first) & (series["step"] <= last))[0]
-    half = rows[len(rows) // 2:]
-    mu = -series["fx"][half] / series["fy"][half]
+    half = second_half(series, first, last)
+    mu = phase_mu(series, first, last)
     sigma = series["fy"][half] / area
     ke = series["ke"][half]
     if "slipping" in series:
@@ -365,6 +439,7 @@ def statistics(series, ke_final, gouge_count, area, first, last):
                      "p95": float(np.percentile(x, 95)), "trend": slope,
                      "blocks": [float(b) for b in means]}
     out["ke"]["median"] = float(np.median(ke))
+    out["mu"]["fast"] = fast_fluctuation(mu)
     tot = float(ke_final.sum()) if len(ke_final) else float("nan")
     top = float(ke_final[:TOP_CONTRIBUTIONS].sum()) if len(ke_final) else float("nan")
     out["ke_final"] = {"total": tot, "without_top": tot - top,
@@ -395,6 +470,16 @@ def main():
                     help="subset of %s (default literal)" % ",".join(CONVENTIONS))
     ap.add_argument("--repeats", type=int, default=2,
                     help="runs per code and convention: the packing, then nudged (default 2)")
+    ap.add_argument("--driver", choices=("rigid", "tethered"), default="rigid",
+                    help="load mode, gouge: how the driver's outer sheet is driven: rigid (one "
+                         "body on gouge's massless servo; default) or tethered (ESyS-Particle's "
+                         "idiom: each particle on a spring to a plate that carries the load "
+                         "exactly, placed every step); its runs are named gouge-tethered")
+    ap.add_argument("--speed-change", choices=("from-rest", "continuous"), default=None,
+                    help="load mode, gouge: how the second phase's speed is reached: from rest "
+                         "(the rigid driver's default) or from the first phase's speed, as ESyS's "
+                         "wall does (the tethered driver's, and its only choice); a rigid run "
+                         "from the first phase's speed is named gouge-continuous")
     ap.add_argument("--workdir", default=os.path.join(ROOT, "build", "validate"))
     ap.add_argument("--dem", default=os.path.join(ROOT, "build", "bin", "dem"))
     args = ap.parse_args()
@@ -407,6 +492,13 @@ def main():
             ap.error("%s: unknown %s (choose from %s)" % (name, ",".join(bad), ",".join(allowed)))
     if args.v <= 0 or args.time <= 0 or args.sample_every < 1 or args.repeats not in (1, 2):
         ap.error("--v and --time must be > 0, --sample-every >= 1, --repeats 1 or 2")
+    if args.driver == "tethered" and args.mode != "load":
+        ap.error("--driver tethered is for --mode load")
+    if args.driver == "tethered" and args.speed_change == "from-rest":
+        ap.error("--driver tethered changes speed continuously: a plate on undamped springs "
+                 "stopped at once rings for the rest of the run")
+    if args.speed_change is None:
+        args.speed_change = "continuous" if args.driver == "tethered" else "from-rest"
     if args.then_time and (args.mode != "load" or args.then_v <= 0 or args.then_time < 0):
         ap.error("--then-time is for --mode load, with --then-v > 0")
     if "liggghts" in codes and (args.mode not in LIGGGHTS_MODES or
@@ -475,13 +567,28 @@ def main():
 def one_run(args, code, runner, repeat, pack, convention, phases, area):
     """One code on one packing (repeat 0: as consolidated, 1: nudged) through every phase; its
     statistics per phase (kept on disk)."""
+    if code == "gouge" and args.driver == "tethered":
+        code = "gouge-tethered"
+    elif code == "gouge" and args.speed_change == "continuous":
+        code = "gouge-continuous"
     tag = "%s_%s_%s" % (code, convention, "nudged" if repeat else "base")
     out_dir = os.path.join(args.workdir, tag)
     os.makedirs(out_dir, exist_ok=True)
     done = os.path.join(out_dir, "stats.json")
     if os.path.exists(done):
         log("%s: done before, reusing %s" % (tag, done))
-        return json.load(open(done))
+        row = json.load(open(done))
+        saved = os.path.join(out_dir, "series.npz")
+        if os.path.exists(saved):  # runs from before the fast fluctuation was a statistic
+            series, first = dict(np.load(saved)), 0
+            for phase in row["phases"]:
+                last = first + phase["steps"]
+                phase["stats"]["mu"].setdefault("fast",
+                                                fast_fluctuation(phase_mu(series, first, last)))
+                if "regime_smoothed" not in phase["stats"]:
+                    phase["stats"]["regime_smoothed"] = phase_regimes(series, first, last)[1]
+                first = last
+        return row
     log("%s: running" % tag)
     series, ke_final = runner(args, pack, convention, phases, args.sample_every, out_dir)
     row = {"code": code, "convention": convention, "repeat": repeat,
@@ -491,9 +598,7 @@ def one_run(args, code, runner, repeat, pack, convention, phases, area):
         last = first + n
         stats = statistics(series, ke_final if p == len(phases) - 1 else np.array([]),
                            pack["gouge"], area, first, last)
-        sel = (series["step"] > first) & (series["step"] <= last)
-        t, mu = series["step"][sel] * peers.DT, -series["fx"][sel] / series["fy"][sel]
-        stats["regime"] = regime.summary(t, mu, series["ke"][sel])
+        stats["regime"], stats["regime_smoothed"] = phase_regimes(series, first, last)
         row["phases"].append({"v": v, "steps": n, "stats": stats})
         s = stats
         log("%s, V = %g: mu %.4f +- %.4f (p5-p95 %.3f-%.3f), sigma_n %.0f, K median %.3g, "
@@ -511,21 +616,37 @@ def one_run(args, code, runner, repeat, pack, convention, phases, area):
 def print_table(results):
     print("second half of each phase; ± is the standard error of %d block means" % BLOCKS)
     print("| code | convention | run | V | mu mean | mu p5-p95 | sigma_n | thickness | K median | "
-          "K final (without top %d) | Z | R_s | slips (median drop) |" % TOP_CONTRIBUTIONS)
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          "K final (without top %d) | Z | R_s | slips (median drop) | slips smoothed (median "
+          "drop, recurrence) | mu fast |" % TOP_CONTRIBUTIONS)
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | "
+          "--- |")
     for row in results["runs"]:
         for phase in row["phases"]:
             s = phase["stats"]
             thick = s.get("thickness")
             print("| %s | %s | %s | %g | %.4f ± %.4f | %.3f–%.3f | %.0f ± %.0f | %s | %.3g | "
-                  "%.3g (%.3g) | %.2f | %.3f | %d (%.3f) |" % (
+                  "%.3g (%.3g) | %.2f | %.3f | %d (%.3f) | %s | %.1e |" % (
                       row["code"], row["convention"], "nudged" if row["repeat"] else "base",
                       phase["v"], s["mu"]["mean"], s["mu"]["err"], s["mu"]["p5"],
                       s["mu"]["p95"], s["sigma_n"]["mean"], s["sigma_n"]["err"],
                       "%.4f ± %.4f" % (thick["mean"], thick["err"]) if thick else "–",
                       s["ke"]["median"], s["ke_final"]["total"], s["ke_final"]["without_top"],
                       s["z"]["mean"], s["rs"]["mean"], s["regime"]["slip_count"],
-                      s["regime"]["slip_drop_median"]))
+                      s["regime"]["slip_drop_median"], smoothed_slips(s),
+                      s["mu"].get("fast", math.nan)))
+
+
+def smoothed_slips(stats):
+    """'count (median drop, median recurrence)' of the smoothed slip statistics."""
+    g = stats.get("regime_smoothed")
+    if not g:
+        return "–"
+
+    def number(x):
+        return "–" if x is None or not math.isfinite(x) else "%.3g" % x
+
+    return "%d (%s, %s)" % (g["slip_count"], number(g["slip_drop_median"]),
+                           number(g["slip_recurrence_median"]))
 
 
 if __name__ == "__main__":
