@@ -384,10 +384,15 @@ def smoothed(t, mu):
     return t[k:len(t) - k], mean[k:len(mu) - k]
 
 
+def mu_at(series, rows):
+    """mu = tau / sigma at the given samples (fx is the force on the sheet, against the drive)."""
+    return -series["fx"][rows] / series["fy"][rows]
+
+
 def phase_regimes(series, first, last):
     """The slip statistics of a phase (steps (first, last]): on mu as sampled, and smoothed."""
     sel = (series["step"] > first) & (series["step"] <= last)
-    t, mu = series["step"][sel] * peers.DT, -series["fx"][sel] / series["fy"][sel]
+    t, mu = series["step"][sel] * peers.DT, mu_at(series, sel)
     ts, mus = smoothed(t, mu)
     k = SMOOTH_WINDOW // 2
     return (regime.summary(t, mu, series["ke"][sel]),
@@ -400,17 +405,11 @@ def second_half(series, first, last):
     return rows[len(rows) // 2:]
 
 
-def phase_mu(series, first, last):
-    """mu over the second half of the samples in steps (first, last]."""
-    half = second_half(series, first, last)
-    return -series["fx"][half] / series["fy"][half]
-
-
 def statistics(series, ke_final, gouge_count, area, first, last):
     """Statistics over the second half of the samples in steps (first, last], block-average
     error bars."""
     half = second_half(series, first, last)
-    mu = phase_mu(series, first, last)
+    mu = mu_at(series, half)
     sigma = series["fy"][half] / area
     ke = series["ke"][half]
     if "slipping" in series:
@@ -583,8 +582,8 @@ def one_run(args, code, runner, repeat, pack, convention, phases, area):
             series, first = dict(np.load(saved)), 0
             for phase in row["phases"]:
                 last = first + phase["steps"]
-                phase["stats"]["mu"].setdefault("fast",
-                                                fast_fluctuation(phase_mu(series, first, last)))
+                mu = mu_at(series, second_half(series, first, last))
+                phase["stats"]["mu"].setdefault("fast", fast_fluctuation(mu))
                 if "regime_smoothed" not in phase["stats"]:
                     phase["stats"]["regime_smoothed"] = phase_regimes(series, first, last)[1]
                 first = last

@@ -71,13 +71,12 @@ void attach(BoundarySet& set, Particles& p) {
 }
 
 void rebase(BoundarySet& set, const Particles& p, double t) {
-    if (set.tethered()) place_anchors(set, p, t);
-    for (size_t k = 0; k < set.members.size(); ++k) {
-        const Index c = static_cast<Index>(k);
-        if (set.tethered())
-            set.x0.col(c) = set.x0.col(c) + set.anchor_offset;
-        else
-            set.x0.col(c) = p.x.col(set.members[k]);
+    if (set.tethered()) {  // the anchors where the next step would place them
+        place_anchors(set, p, t);
+        set.x0.colwise() += set.anchor_offset;
+    } else {
+        for (size_t k = 0; k < set.members.size(); ++k)
+            set.x0.col(static_cast<Index>(k)) = p.x.col(set.members[k]);
     }
     for (AxisMotion& m : set.axis) m = AxisMotion{};
     set.anchor_offset.setZero();

@@ -9,8 +9,8 @@ namespace gouge {
 
 // Velocity ramped smoothly from v_initial (0 unless a patch says otherwise) at t_start to v0 at
 // t_start + ramp_time, then held:
-//   v(t) = v_initial + (v0 - v_initial) (1 - cos(pi s)) / 2,  s = (t - t_start) / ramp_time in [0,
-//   1].
+//   v(t) = v_initial + (v0 - v_initial) (1 - cos(pi s)) / 2,
+//   s = (t - t_start) / ramp_time in [0, 1].
 // A start from the speed a set already has keeps a set on springs (a tethered plate) from being
 // jerked; with v_initial = 0 the arithmetic is that of a ramp from rest, bit for bit.
 struct VelocityRamp {

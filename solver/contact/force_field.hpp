@@ -39,8 +39,8 @@ struct ForceField {
     std::array<HookeCundallStrack, kind_count * kind_count> material{};  // by material_row()
     std::array<std::string, kind_count * kind_count> law_name{};         // as the scene named it
     std::vector<ElasticWall> walls;
-    // At most one per particle. Set before every evaluation by the
-    // simulation from its tethered boundary sets (their anchors move with the set's motion).
+    // At most one per particle. Set before every evaluation by the simulation from its tethered
+    // boundary sets (their anchors move with the set's motion).
     std::vector<Tether> tethers;
     StiffnessScaling scaling = StiffnessScaling::none;
     double damping = 0.0;  // viscous drag coefficient nu: F = -nu m v, M = -nu I w

@@ -70,8 +70,12 @@ void read_motion(JsonReader& r, const json& set, const std::string& path, int ax
     }
 }
 
-double read_tether(JsonReader& r, const json& set, const std::string& path) {
+double read_tether(JsonReader& r, const json& set, const std::string& path, bool internal_forces) {
     if (!set.contains("tether")) return 0.0;
+    if (!internal_forces)
+        r.error(path + "/tether", set.at("tether"),
+                "a tethered set's members move apart: it cannot be one rigid body "
+                "(internal_forces false)");
     return r.number(set, path, "tether", std::nullopt, positive("force/L0"));
 }
 
@@ -161,14 +165,8 @@ void apply_drive_patch(Simulation& sim, const json& patch, const std::string& or
             continue;
         }
         BoundarySet b = sim.sets[index];
-        if (const double stiffness = read_tether(r, s, sp); stiffness > 0.0) {
-            if (!b.internal_forces)
-                r.error(sp + "/tether", s.at("tether"),
-                        "set \"" + name +
-                            "\" is one rigid body (internal_forces false): its members cannot "
-                            "be tethered apart");
+        if (const double stiffness = read_tether(r, s, sp, b.internal_forces); stiffness > 0.0)
             b.tether = stiffness;
-        }
         for (int a = 0; a < 3; ++a) {
             b.axis[a] = AxisMotion{};
             read_motion(r, s, sp, a, b.axis[a], sim.observe.area, sim.time(), b.tethered());

@@ -28,8 +28,10 @@ namespace gouge {
 // tethered set places its anchors in balance each step: it takes no "gain" or "max_speed".
 void read_motion(JsonReader& r, const nlohmann::json& set, const std::string& path, int axis,
                  AxisMotion& m, double area, double now, bool tethered = false);
-// A set's "tether" (spring stiffness, > 0), or 0 when it has none.
-double read_tether(JsonReader& r, const nlohmann::json& set, const std::string& path);
+// A set's "tether" (spring stiffness, > 0), or 0 when it has none; refused for a set that is one
+// rigid body (`internal_forces` false: its members cannot move apart).
+double read_tether(JsonReader& r, const nlohmann::json& set, const std::string& path,
+                   bool internal_forces);
 
 // A list of [begin, end] time windows (sampled at every step).
 std::vector<std::pair<double, double>> read_windows(JsonReader& r, const nlohmann::json& windows,

@@ -68,7 +68,8 @@ void pack_motion(const AxisMotion& m, double* o) {
 
 AxisMotion unpack_motion(const double* o, size_t width) {
     AxisMotion m;
-    if (o[0] != 0) m.ramp = VelocityRamp{o[1], o[2], o[3], width > 17 ? o[17] : 0.0};
+    if (o[0] != 0)
+        m.ramp = VelocityRamp{o[1], o[2], o[3], width > motion_width_before_4 ? o[17] : 0.0};
     if (o[4] != 0) m.vibration = Vibration{o[5], o[6], o[7], o[8], o[9]};
     if (o[10] != 0) m.servo = Servo{o[11], o[12], o[13], o[14], o[15], o[16]};
     return m;

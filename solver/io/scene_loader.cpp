@@ -296,11 +296,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
         BoundarySet bs;
         bs.name = r.string(s, sp, "name", std::nullopt);
         bs.internal_forces = r.boolean(s, sp, "internal_forces", true);
-        bs.tether = read_tether(r, s, sp);
-        if (bs.tethered() && !bs.internal_forces)
-            r.error(sp + "/tether", s.at("tether"),
-                    "a tethered set's members move apart: it cannot also be one rigid body "
-                    "(internal_forces false)");
+        bs.tether = read_tether(r, s, sp, bs.internal_forces);
         if (sim.set_index(bs.name) >= 0)
             r.error(sp + "/name", s.value("name", json()), "must be unique");
         const json sel = s.value("select", json::object());
