@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(gouge VERSION 0.1.0 LANGUAGES C CXX)
+project(gouge VERSION 0.9.0 LANGUAGES C CXX)
 
 # Release by default; the sanitizer build is -DGOUGE_SANITIZE=ON (ASan + UBSan).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -80,3 +80,4 @@ add_subdirectory(tests)
 if(GOUGE_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
+include(cmake/install.cmake)

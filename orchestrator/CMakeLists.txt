@@ -22,5 +22,4 @@ target_link_libraries(gouge_orchestrator PUBLIC gouge_solver gouge_db MPI::MPI_C
 
 add_executable(campaign app/campaign.cpp app/report_command.cpp)
 target_link_libraries(campaign PRIVATE gouge_orchestrator CLI11::CLI11 gouge_warnings)
-target_compile_definitions(campaign PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

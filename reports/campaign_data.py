@@ -1,59 +1,49 @@
-"""Reading a campaign folder: DIR/campaign.db (schema db/migrations/*.sql) and the HDF5
-run files that runs.output names (relative to DIR).
+"""The report's view of a campaign folder: the rows as plain dicts (NULL as None), the pairing of
+perturbed runs with their references, and run files as NaN-filled arrays. The reading itself is
+the package gouge's (python/gouge); this module only arranges it for drawing.
 
-Nothing here draws; make_report.py does. Every reader tolerates missing pieces: a run without an
-output, a file that does not open, a series that is absent come back as None / NaN, and the reason
-is kept so the report can say why a figure was skipped.
+Every reader tolerates missing pieces: a run without an output, a file that does not open, a
+series that is absent come back as None / NaN, and the reason is kept so the report can say why a
+figure was skipped.
 """
-import json
+import glob
 import os
-import sqlite3
+import sys
 
 import numpy as np
 
-MPA_TO_MODEL = 150.0  # 1 MPa = 150 model stress units (SPEC.md section 1)
 
-SERIES = ("time", "step", "mu", "shear_stress", "normal_stress", "kinetic_energy",
-          "slip_stick_ratio", "slipping", "sticking", "contacts", "thickness", "drive_x", "drive_y",
-          "kinetic_energy_bulk")  # the last: run files of format version 3 on
+def _package_paths():
+    """Where the package gouge sits relative to these scripts: the source tree's python/, or, for
+    scripts installed in P/share/gouge/reports, P/lib/python3*/dist-packages."""
+    paths = []
+    for here in (os.path.dirname(os.path.realpath(__file__)),
+                 os.path.dirname(os.path.abspath(__file__))):
+        prefix = os.path.normpath(os.path.join(here, "..", "..", ".."))
+        paths += [os.path.join(here, "..", "python")] + \
+            sorted(glob.glob(os.path.join(prefix, "lib", "python3*", "dist-packages")))
+    return paths
 
-GROUPS = {0: "gouge", 1: "substrate_hcp", 2: "substrate_roughness", 3: "driver_hcp",
-          4: "driver_roughness"}
 
-
-class BadInput(Exception):
-    """The folder or the database is missing or unreadable (exit code 2)."""
-
-
-def _rows(con, sql, args=()):
-    cur = con.execute(sql, args)
-    names = [d[0] for d in cur.description]
-    return [dict(zip(names, r)) for r in cur.fetchall()]
+for _path in _package_paths():
+    if os.path.isfile(os.path.join(_path, "gouge", "__init__.py")):
+        sys.path.insert(0, os.path.normpath(_path))
+        break
+import gouge  # noqa: E402
+from gouge import BadInput, MPA_TO_MODEL, SERIES, GROUPS  # noqa: E402,F401
 
 
 class Campaign:
     """The database of one campaign folder, read once into plain dicts."""
 
     def __init__(self, folder):
-        self.folder = os.path.abspath(folder)
-        if not os.path.isdir(self.folder):
-            raise BadInput("%s: no such campaign folder" % folder)
-        self.db_path = os.path.join(self.folder, "campaign.db")
-        if not os.path.isfile(self.db_path):
-            raise BadInput("%s: no campaign database (expected campaign.db in the folder)"
-                           % self.db_path)
-        try:
-            # read-only, so a report never takes a write lock from the running orchestrator
-            con = sqlite3.connect("file:%s?mode=ro" % self.db_path, uri=True, timeout=30)
-            try:
-                self.campaigns = _rows(con, "SELECT id, name, spec_hash, spec_json, created FROM campaigns")
-                self.runs = _rows(con, "SELECT * FROM runs")
-                self.fork_points = _rows(con, "SELECT * FROM fork_points")
-                self.measures = _rows(con, "SELECT * FROM measures")
-            finally:
-                con.close()
-        except sqlite3.Error as e:
-            raise BadInput("%s: not a readable gouge campaign database (%s)" % (self.db_path, e))
+        self.data = gouge.Campaign(folder)
+        self.folder = self.data.folder
+        self.db_path = self.data.db_path
+        self.campaigns = self.data.records("campaigns")
+        self.runs = self.data.records("runs")
+        self.fork_points = self.data.records("fork_points")
+        self.measures = self.data.records("measures")
         self.run_by_id = {r["id"]: r for r in self.runs}
         self._series_cache = {}
         self.problems = []  # one line per run file that could not be read
@@ -146,97 +136,60 @@ class Campaign:
 
     # --- run files --------------------------------------------------------------------------
     def output_path(self, run):
-        if not run.get("output"):
-            return None
-        p = run["output"]
-        return p if os.path.isabs(p) else os.path.join(self.folder, p)
-
-    def _open(self, run):
-        import h5py
-        path = self.output_path(run)
-        if path is None:
-            self._problem(run, "has no output file recorded")
-            return None
-        if not os.path.isfile(path):
-            self._problem(run, "output %s does not exist" % os.path.relpath(path, self.folder))
-            return None
-        try:
-            return h5py.File(path, "r")
-        except (OSError, IOError) as e:
-            self._problem(run, "output %s does not open (%s)"
-                          % (os.path.relpath(path, self.folder), e))
-            return None
+        return gouge.Run(self.folder, run).path
 
     def _problem(self, run, what):
         line = "run %s (%s, %g MPa) %s" % (run["id"][:12], run["kind"], run["pressure_mpa"], what)
         if line not in self.problems:
             self.problems.append(line)
 
+    def _read(self, run, how):
+        """how(gouge.Run), or None with the reason in problems."""
+        r = gouge.Run(self.folder, run)
+        if r.path is None:
+            self._problem(run, "has no output file recorded")
+            return None
+        if not os.path.isfile(r.path):
+            self._problem(run, "output %s does not exist" % os.path.relpath(r.path, self.folder))
+            return None
+        try:
+            return how(r)
+        except gouge.RunFileError as e:
+            self._problem(run, "output %s" % str(e).replace(r.path + ": ", os.path.relpath(
+                r.path, self.folder) + ": "))
+            return None
+        finally:
+            for line in r.problems:
+                self._problem(run, line)
+
     def series(self, run):
         """{name: float array} for every name in SERIES (NaN-filled if absent), or None when the
         run has no readable file or no /series/time. Cached per run."""
         if run is None:
             return None
-        if run["id"] in self._series_cache:
-            return self._series_cache[run["id"]]
-        out = None
-        f = self._open(run)
-        if f is not None:
-            try:
-                with f:
-                    g = f.get("series")
-                    if g is None or "time" not in g:
-                        self._problem(run, "output has no /series/time")
-                    else:
-                        t = np.asarray(g["time"][()], dtype=float).ravel()
-                        out = {"time": t}
-                        for name in SERIES[1:]:
-                            if name in g:
-                                a = np.asarray(g[name][()], dtype=float).ravel()
-                                if a.size != t.size:
-                                    self._problem(run, "series %s has %d samples, time has %d"
-                                                  % (name, a.size, t.size))
-                                    a = np.full(t.size, np.nan)
-                            else:
-                                a = np.full(t.size, np.nan)
-                            out[name] = a
-            except (OSError, IOError, KeyError, ValueError) as e:
-                self._problem(run, "output series unreadable (%s)" % e)
-                out = None
-        self._series_cache[run["id"]] = out
-        return out
+        if run["id"] not in self._series_cache:
+            got = self._read(run, gouge.Run.series_arrays)
+            if got is not None:
+                nan = np.full(got["time"].size, np.nan)
+                got = {name: got.get(name, nan.copy()) for name in SERIES}
+            self._series_cache[run["id"]] = got
+        return self._series_cache[run["id"]]
 
     def state(self, run):
         """(radius, group) arrays of the final state, or None."""
-        f = self._open(run)
-        if f is None:
+        st = self._read(run, gouge.Run.state)
+        if st is None:
             return None
-        try:
-            with f:
-                if "state" not in f or "radius" not in f["state"] or "group" not in f["state"]:
-                    self._problem(run, "output has no /state/radius and /state/group")
-                    return None
-                radius = np.asarray(f["state/radius"][()], dtype=float).ravel()
-                group = np.asarray(f["state/group"][()]).astype(int).ravel()
-                if radius.size != group.size:
-                    self._problem(run, "/state/radius and /state/group differ in length")
-                    return None
-                return radius, group
-        except (OSError, IOError, KeyError, ValueError) as e:
-            self._problem(run, "output state unreadable (%s)" % e)
+        if "radius" not in st or "group" not in st:
+            self._problem(run, "output has no /state/radius and /state/group")
             return None
+        radius = np.asarray(st["radius"], dtype=float).ravel()
+        group = np.asarray(st["group"]).astype(int).ravel()
+        if radius.size != group.size:
+            self._problem(run, "/state/radius and /state/group differ in length")
+            return None
+        return radius, group
 
     def scene(self, run):
         """The /scene JSON of a run file as a dict, or None."""
-        f = self._open(run)
-        if f is None:
-            return None
-        try:
-            with f:
-                if "scene" not in f:
-                    return None
-                raw = np.asarray(f["scene"][()], dtype=np.uint8).tobytes()
-                return json.loads(raw.decode("utf-8"))
-        except (OSError, IOError, ValueError) as e:
-            self._problem(run, "output /scene unreadable (%s)" % e)
-            return None
+        return self._read(run, gouge.Run.scene)

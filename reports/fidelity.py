@@ -16,7 +16,8 @@ import subprocess
 
 import numpy as np
 
-COST_SQL = "SELECT SUM(steps*particles) AS ps, SUM(seconds) AS s FROM runs"
+import campaign_data  # noqa: F401  puts the package gouge on the path
+import gouge
 
 
 def _finite(x):
@@ -40,10 +41,11 @@ def error(rows):
 
 
 def cost(run_rows):
-    """Particle-steps and core seconds of a campaign from its runs (rows with `ps` and `s`, as the
-    query in scripts/fidelity/ladder.py returns them)."""
-    ps = sum(float(r["ps"] or 0) for r in run_rows)
-    s = sum(float(r["s"] or 0) for r in run_rows)
+    """Particle-steps and core seconds of a campaign from its runs (dicts with steps, particles
+    and seconds; a run without them counts 0)."""
+    ps = sum(float(r["steps"]) * float(r["particles"]) for r in run_rows
+             if r.get("steps") is not None and r.get("particles") is not None)
+    s = sum(float(r["seconds"]) for r in run_rows if r.get("seconds") is not None)
     return {"particle_steps": ps, "core_seconds": s}
 
 
@@ -60,8 +62,7 @@ def point(campaign, name, kind, folder, full_folder, seed_folders):
     """One model of the chart: its cost from its runs table and, unless it is the full model
     itself, its error against the full model in units of the seed spread."""
     p = {"name": name, "kind": kind, "folder": folder}
-    p.update(cost(json.loads(campaign_output(campaign, "query", folder, "--sql", COST_SQL,
-                                             "--format", "json"))))
+    p.update(cost(gouge.Campaign(folder).records("runs")))
     if kind == "full":
         p.update({"error": 0.0, "beyond_spread": 0.0, "cells": 0, "by_measure": {}, "rows": []})
         return p

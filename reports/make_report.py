@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap, LogNorm, Normalize  # noqa: E402
 from matplotlib.cm import ScalarMappable  # noqa: E402
 
-from reports.campaign_data import Campaign, BadInput, MPA_TO_MODEL  # noqa: E402
+from reports.campaign_data import Campaign, BadInput, MPA_TO_MODEL, gouge  # noqa: E402
 from reports.fit import power_law_fit  # noqa: E402
 from reports.regime import summary as regime_summary  # noqa: E402
 
@@ -179,62 +179,26 @@ PAPER_NO_RELEASE = {4.0: 5e-7, 40.0: 1e-6}
 WEAKENING_MEASURES = ("friction_deficit", "energy_release")
 
 
-def _num(v):
-    return float(v) if finite(v) else float("nan")
-
-
-def _median(values):
-    """Median of the finite values (NULL measures are left out, as in the C++ rule); NaN if none."""
-    v = [x for x in values if finite(x)]
-    return float(np.median(v)) if v else float("nan")
-
-
-def threshold_amplitude(pairs, floor):
-    """pairs: [(A, value)] ascending in A. The smallest A whose value, and every larger A's value,
-    exceeds floor; None if there is none or the floor is not finite (no twins)."""
-    if not finite(floor):
-        return None
-    found = None
-    for a, v in reversed(pairs):
-        if not (finite(v) and v > floor):
-            break
-        found = a
-    return found
-
-
-def weakening_thresholds(events, pressures):
-    """{pressure: {measure: {"by_time": [...], "median": {...}}, "paper_no_release_up_to"}}, the
-    same rule as `campaign query DIR thresholds` (orchestrator/measure/thresholds.cpp): per
-    vibration time the noise floor is NOISE_FACTOR x the RMS of the twins' values (the control's is
-    0); over the times, the median of the floors against the median over the times at each A."""
+def weakening_thresholds(c, pressures):
+    """{pressure: {measure: {"by_time": [...], "median": {...}}, "paper_no_release_up_to"}}: the
+    rows of `campaign query DIR thresholds` (the rule is the C++'s, orchestrator/measure/
+    thresholds.cpp: per vibration time the noise floor is 3 x the RMS of the twins' values; over
+    the times, the median of the floors against the median over the times at each A)."""
+    rows = gouge.query(c.folder, "thresholds")
     out = {}
     for p in pressures:
-        mine = [e for e in events if e["pressure_mpa"] == p and e["vibration_index"] is not None]
-        times = sorted({e["vibration_index"] for e in mine})
         res = {"paper_no_release_up_to": PAPER_NO_RELEASE.get(p)}
         for m in WEAKENING_MEASURES:
-            by_time, across, floors, counts = [], {}, [], []
-            for i in times:
-                ev = [e for e in mine if e["vibration_index"] == i]
-                twins = [_num(e.get(m)) for e in ev if e.get("twin")]
-                pairs = sorted((e["amplitude"], _num(e.get(m))) for e in ev
-                               if not e.get("twin") and e["amplitude"] > 0)
-                floor = NOISE_FACTOR * math.sqrt(sum(x * x for x in twins) / len(twins)) \
-                    if twins else float("nan")
-                by_time.append({"vibration_index": i, "t_prime": ev[0]["t_prime"],
-                                "twins": len(twins), "noise_floor": _clean(floor),
-                                "amplitude": threshold_amplitude(pairs, floor)})
-                for a, v in pairs:
-                    across.setdefault(a, []).append(v)
-                if finite(floor):
-                    floors.append(floor)
-                counts.append(len(twins))
-            med = sorted((a, _median(v)) for a, v in across.items())
-            floor = float(np.median(floors)) if floors else float("nan")
+            mine = [r for r in rows if r["pressure_mpa"] == p and r["measure"] == m]
+            by_time = [{"vibration_index": r["vibration_index"], "t_prime": r["t_prime"],
+                        "twins": r["twins"], "noise_floor": r["noise_floor"],
+                        "amplitude": r["threshold_amplitude"]}
+                       for r in mine if r["vibration_index"] is not None]
+            med = next((r for r in mine if r["vibration_index"] is None), None)
             res[m] = {"by_time": by_time,
-                      "median": {"twins": min(counts) if counts else 0,
-                                 "noise_floor": _clean(floor),
-                                 "amplitude": threshold_amplitude(med, floor)}}
+                      "median": {"twins": med["twins"] if med else 0,
+                                 "noise_floor": med["noise_floor"] if med else None,
+                                 "amplitude": med["threshold_amplitude"] if med else None}}
         out[p] = res
     return out
 
@@ -600,7 +564,7 @@ def build(folder, outdir):
     events = c.events()
     noise = noise_levels(events, pressures)
     thr = thresholds(events, pressures, noise)
-    weak = weakening_thresholds(events, pressures)
+    weak = weakening_thresholds(c, pressures)
     fit = exponent(events)
     fit_by_p = {p: exponent([e for e in events if e["pressure_mpa"] == p]) for p in pressures}
 

@@ -72,4 +72,21 @@ if(GOUGE_PYTHON)
              COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_stability.py
                      $<TARGET_FILE:dem>)
     set_tests_properties(stability_sweep PROPERTIES LABELS reports TIMEOUT 300)
+    # The report scripts ask this build's `campaign` for the tables it computes.
+    set_tests_properties(reports paper_study fidelity PROPERTIES
+                         ENVIRONMENT GOUGE_CAMPAIGN=$<TARGET_FILE:campaign>)
+    # cmake --install to a fresh prefix: the installed smoke campaign, report and package. The
+    # campaign folder it leaves is what the package and browser tests read.
+    set(install_work ${CMAKE_BINARY_DIR}/test-install)
+    add_test(NAME install COMMAND ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh
+                                  ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${install_work})
+    set_tests_properties(install PROPERTIES LABELS "install;reports" TIMEOUT 600
+                                            FIXTURES_SETUP installed_smoke)
+    add_test(NAME python_package COMMAND ${GOUGE_PYTHON}
+             ${CMAKE_SOURCE_DIR}/tests/reports/test_package.py ${install_work}/smoke)
+    add_test(NAME report_browser COMMAND ${GOUGE_PYTHON}
+             ${CMAKE_SOURCE_DIR}/tests/reports/test_browser.py ${install_work}/smoke/report)
+    set_tests_properties(python_package report_browser PROPERTIES LABELS "install;reports"
+                         TIMEOUT 300 FIXTURES_REQUIRED installed_smoke
+                         ENVIRONMENT GOUGE_CAMPAIGN=$<TARGET_FILE:campaign>)
 endif()

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <system_error>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -16,9 +17,17 @@ namespace fs = std::filesystem;
 namespace gouge {
 namespace {
 
+// The report scripts: $GOUGE_REPORTS, else ../share/gouge/reports next to this executable. That is
+// the installed layout, and the build writes build/share/gouge/reports as a link to the source
+// reports/, so one relative rule serves both and no source path is compiled in.
 std::string reports_dir() {
-    const char* env = std::getenv("GOUGE_REPORTS");
-    return env ? env : GOUGE_SOURCE_DIR "/reports";
+    if (const char* env = std::getenv("GOUGE_REPORTS")) return env;
+    std::error_code error;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+    if (error)
+        throw ConfigError("/proc/self/exe: cannot locate the campaign executable (" +
+                          error.message() + "); set GOUGE_REPORTS to the report scripts' folder");
+    return (exe.parent_path().parent_path() / "share" / "gouge" / "reports").string();
 }
 
 // Runs argv (no shell, so any folder name is safe) and waits; its exit code, 1 if it died.
@@ -63,6 +72,8 @@ int run_report(const ReportRequest& r) {
         argv.push_back("--campaign");
         argv.push_back(fs::read_symlink("/proc/self/exe").string());
     }
+    // The report asks this very program for the tables it computes (python/gouge/binary.py).
+    setenv("GOUGE_CAMPAIGN", fs::read_symlink("/proc/self/exe").c_str(), 0);
     if (!r.out.empty()) {
         argv.push_back("--out");
         argv.push_back(r.out);

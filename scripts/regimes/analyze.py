@@ -7,8 +7,10 @@ Prints mu mean/range, the K background (median), slip events (reports/regime.py:
 more than --drop within 0.05 t0, merged when closer than 0.1 t0) with their mu drop and peak K, and draws mu(t), K(t)
 (log) and sigma_n(t)."""
 import argparse, os, sys
-import h5py, numpy as np
+import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "reports"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import gouge
 import regime  # the one definition of a slip (reports/regime.py)
 
 ap = argparse.ArgumentParser()
@@ -17,7 +19,7 @@ ap.add_argument('t_to', type=float, nargs='?', default=1e30)
 ap.add_argument('--png'); ap.add_argument('--title', default='')
 ap.add_argument('--drop', type=float, default=0.01)
 a = ap.parse_args()
-s = h5py.File(a.run, 'r')['series']
+s = gouge.run_file(a.run).series_arrays()
 t = s['time'][:]; m = (t >= a.t_from) & (t <= a.t_to)
 t = t[m]; mu = s['mu'][:][m]; K = s['kinetic_energy'][:][m]; sg = s['normal_stress'][:][m]
 r = regime.summary(t, mu, K, drop=a.drop)

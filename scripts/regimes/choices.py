@@ -33,12 +33,14 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "reports"))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import gouge  # noqa: E402  the one reader of run files
 import regime  # noqa: E402  the one definition of a slip
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import transmission  # noqa: E402  what of the vibration reaches the roughness layer
 from cli import BadInput, guarded  # noqa: E402
 
-MPA = 150.0  # model stress units per MPa (SPEC: 40 MPa = 6000)
+MPA = gouge.MPA_TO_MODEL  # model stress units per MPa
 PRESSURES = (4, 40)
 PAPER = {4: {"mu": (0.2, 0.3), "regime": "steady sliding"},
          40: {"mu": (0.1, 0.3), "regime": "stick-slip, K jumps of 2-3 orders"}}
@@ -189,9 +191,7 @@ class Table:
         return out
 
     def end_time(self, path):
-        import h5py
-        with h5py.File(path, "r") as f:
-            return float(f["series/time"][-1])
+        return float(gouge.run_file(path).series_arrays()["time"][-1])
 
     def consolidation(self, choice, pressure):
         scene = consolidation_scene(merge(self.base, choice.get("scene", {})),
@@ -258,14 +258,10 @@ class Table:
     # --- the measures -------------------------------------------------------------------------
 
     def measure(self, path, t_start, pressure):
-        import h5py
         import numpy as np
-        with h5py.File(path, "r") as f:
-            s = {k: f["series/" + k][:] for k in ("time", "mu", "kinetic_energy",
-                                                   "normal_stress", "thickness")}
-            # run files of format version 3 on: K without its 5 largest particle contributions
-            bulk = f["series/kinetic_energy_bulk"][:] if "kinetic_energy_bulk" in f["series"] \
-                else np.full_like(s["time"], np.nan)
+        s = gouge.run_file(path).series_arrays()
+        # run files of format version 3 on: K without its 5 largest particle contributions
+        bulk = s.get("kinetic_energy_bulk", np.full_like(s["time"], np.nan))
         sel = s["time"] >= t_start + self.scale["skip_t0"]
         t, mu, k = s["time"][sel], s["mu"][sel], s["kinetic_energy"][sel]
         if len(t) < 50:

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Packing diagnostics of a run file's final state: coordination and packing fraction of the gouge.
 packing.py RUN.h5 LX"""
-import sys, h5py, numpy as np
-f = h5py.File(sys.argv[1], 'r'); lx = float(sys.argv[2]); st = f['state']
+import os, sys, numpy as np
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import gouge
+st = gouge.run_file(sys.argv[1]).state(); lx = float(sys.argv[2])
 x = st['position'][:]; r = st['radius'][:]; g = st['group'][:]
 # gouge group: the most common group
 vals, cnt = np.unique(g, return_counts=True); gg = vals[np.argmax(cnt)]

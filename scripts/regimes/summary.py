@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Print a compact table of a run file's series: summary.py RUN.h5 [t_from] [rows]"""
-import sys, h5py, numpy as np
-f = h5py.File(sys.argv[1], 'r'); s = f['series']
+import os, sys, numpy as np
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import gouge
+s = gouge.run_file(sys.argv[1]).series_arrays()
 t0 = float(sys.argv[2]) if len(sys.argv) > 2 else -1e9
 rows = int(sys.argv[3]) if len(sys.argv) > 3 else 30
 t = s['time'][:]; m = t >= t0

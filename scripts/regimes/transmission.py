@@ -21,6 +21,8 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import gouge  # noqa: E402  the one reader of run files
 from cli import BadInput, guarded  # noqa: E402
 
 # /state/group codes (docs/file-format.md) of the parts whose motion is reported.
@@ -30,21 +32,21 @@ PERIODS = 3
 
 
 def read_state(path):
-    import h5py
     try:
-        with h5py.File(path, "r") as f:
+        with gouge.run_file(path).open() as f:
             scene = json.loads(bytes(f["scene"][:]).decode())
             return {"time": float(f.attrs["time"]), "step": int(f.attrs["step"]),
                     "dt": float(f["run/dt"][0]), "scene": scene}
+    except gouge.RunFileError as e:
+        raise BadInput(str(e))
     except (OSError, KeyError) as e:
         raise BadInput("%s: not a gouge run file (%s)" % (path, e))
 
 
 def mean_y(path):
     """Mean Y per part and of the substrate's outer sheet, and the time, of one checkpoint."""
-    import h5py
     import numpy as np
-    with h5py.File(path, "r") as f:
+    with gouge.run_file(path).open() as f:
         group = f["state/group"][:]
         ids = f["state/id"][:]
         y = f["state/position"][:, 1]

@@ -46,7 +46,9 @@ class Error(unittest.TestCase):
         self.assertTrue(math.isnan(fidelity.error([row("x", None)])["error"]))
 
     def test_cost_sums_the_runs_and_treats_missing_as_zero(self):
-        c = fidelity.cost([{"ps": 1e9, "s": 10.0}, {"ps": None, "s": None}, {"ps": 5e8, "s": 2}])
+        c = fidelity.cost([{"steps": 1000, "particles": 1e6, "seconds": 10.0},
+                           {"steps": None, "particles": 100, "seconds": None},
+                           {"steps": 500, "particles": 1e6, "seconds": 2}])
         self.assertEqual(c, {"particle_steps": 1.5e9, "core_seconds": 12.0})
 
 
