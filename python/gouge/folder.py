@@ -37,7 +37,8 @@ class Campaign:
             raise BadInput("%s: no such campaign folder" % folder)
         self.db_path = os.path.join(self.folder, "campaign.db")
         if not os.path.isfile(self.db_path):
-            raise BadInput("%s: not a campaign folder (expected campaign.db in it)" % folder)
+            raise BadInput("%s: no campaign database (expected campaign.db in the folder)"
+                           % self.db_path)
         try:
             # read-only, so a reader never takes a write lock from a running `campaign`
             con = sqlite3.connect("file:%s?mode=ro" % self.db_path, uri=True, timeout=30)

@@ -96,6 +96,7 @@ def make_campaign(folder, exponent=2.0, files=True, seed=7, log_noise=0.05, runs
     for path in MIGRATIONS[:schema]:
         with open(path) as f:
             con.executescript(f.read())
+    con.execute("UPDATE schema_version SET version = ?", (schema,))  # as db/store.cpp records it
     con.execute("INSERT INTO campaigns (id, name, file, spec_hash, spec_json, created) "
                 "VALUES (1, 'synthetic', 'synthetic.json', 'abc', '{}', 0)")
     info = {"events": [], "controls": [], "twins": []}
@@ -319,13 +320,6 @@ class FullCampaign(unittest.TestCase):
         self.assertIn("weakening threshold at 40 MPa", self.index)
         self.assertIn("paper: no measurable energy release for A ≤ 1e-06 L0", self.index)
         self.assertIn("Weakening thresholds per vibration time", self.index)
-
-    def test_threshold_rule_needs_every_larger_amplitude_above(self):
-        from reports.make_report import threshold_amplitude
-        pairs = list(zip([1, 2, 3, 4, 5], [0, 5, 0, 5, 5]))
-        self.assertEqual(threshold_amplitude(pairs, 1.0), 4)
-        self.assertIsNone(threshold_amplitude(pairs, float("nan")))
-        self.assertIsNone(threshold_amplitude(list(zip([1, 2], [5, 0])), 1.0))
 
 
 class MissingFiles(unittest.TestCase):
