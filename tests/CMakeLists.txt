@@ -75,8 +75,11 @@ if(GOUGE_PYTHON)
     # The report scripts ask this build's `campaign` for the tables it computes.
     set_tests_properties(reports paper_study fidelity PROPERTIES
                          ENVIRONMENT GOUGE_CAMPAIGN=$<TARGET_FILE:campaign>)
-    # cmake --install to a fresh prefix: the installed smoke campaign, report and package. The
-    # campaign folder it leaves is what the package and browser tests read.
+endif()
+# cmake --install to a fresh prefix: the installed smoke campaign, report and package. The campaign
+# folder it leaves is what the package and browser tests read. Not in the sanitizer build: its
+# debug information and instrumentation name the source files by design.
+if(GOUGE_PYTHON AND NOT GOUGE_SANITIZE)
     set(install_work ${CMAKE_BINARY_DIR}/test-install)
     add_test(NAME install COMMAND ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh
                                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${install_work})
