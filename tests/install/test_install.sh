@@ -21,9 +21,11 @@ package=$(ls -d "$prefix"/lib/python3*/dist-packages 2>/dev/null | head -n 1)
 [ -f "$package/gouge/__init__.py" ] || fail "$prefix/lib/python3*/dist-packages/gouge: not installed"
 
 for exe in "$prefix/bin/dem" "$prefix/bin/campaign"; do
-    if grep -q -a -F "$src" "$exe"; then
-        fail "$exe: holds the source path $src ($(grep -a -o -F "$src[^\"]*" "$exe" | head -n 1))"
-    fi
+    for tree in "$src" "$build"; do
+        if grep -q -a -F "$tree" "$exe"; then
+            fail "$exe: holds the path $tree ($(grep -a -o -F "$tree" "$exe" | head -n 1))"
+        fi
+    done
 done
 
 # The installed programs alone: nothing of the source or build tree on the way.
