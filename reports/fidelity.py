@@ -1,4 +1,4 @@
-"""The fidelity ladder's numbers (issue 15): how far a cheaper model's drop table lies from the
+"""The fidelity ladder's numbers: how far a cheaper model's drop table lies from the
 full model's, in units of the natural spread, and what the model cost.
 
 `campaign compare FULL MODEL --seeds S2 S3 ... --format json` gives, per (pressure, amplitude,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The fidelity chart of several campaign folders of one study (issue 15): each cheaper model's
+"""The fidelity chart of several campaign folders of one study: each cheaper model's
 error in the drop table against its cost, the seed spread drawn as a band.
 
 Usage: make_fidelity_report.py FULL MODEL... --seeds S1 S2 [S3...] [--out OUTDIR]

@@ -3,7 +3,9 @@
 
 Usage: make_report.py DIR [--out OUTDIR]      (OUTDIR defaults to DIR/report)
 
-Reads DIR/campaign.db and the HDF5 run files it names; writes OUTDIR/<figure>.png and .svg,
+Reads DIR/campaign.db and the HDF5 run files it names through the package gouge (python/), and
+asks the `campaign` program for the weakening thresholds (python/gouge/binary.py says where it
+looks; `campaign report` passes itself); writes OUTDIR/<figure>.png and .svg,
 OUTDIR/index.html and OUTDIR/summary.json, each atomically (temporary name, then rename).
 A figure whose data is missing is skipped with a note in index.html. Exit codes: 0 success,
 1 an unexpected error while drawing some figure (the rest is still written), 2 bad input

@@ -5,7 +5,7 @@ bonded HCP block, per frequency, measured on a sheared state.
 transmission.py STATE.h5 --out DIR [--frequencies HZ ...] [--amplitude A] [--dem PATH]
 
 From STATE.h5 (a run file of the shear: its last drive patch keeps the shear going), `dem run`
-continues twice: once with the substrate's outer sheet vibrated in Y by SPEC §5's
+continues twice: once with the substrate's outer sheet vibrated in Y by the paper's
 u(t) = A f(t) sin(2π f0 (t − t′)) (τ = 10/f0 and Tν = 20/f0, the paper's 0.01 and 0.02 at 1 kHz),
 once without (the control). Checkpoints every 1/16 period over 3 periods around the envelope's
 peak (t′ + Tν/2) give the mean Y of each part of the layer; the vibrated run minus the control is
