@@ -27,11 +27,11 @@ import tempfile  # noqa: E402
 import unittest  # noqa: E402
 
 from reports.fit import power_law_fit  # noqa: E402
+from reports.campaign_data import MPA_TO_MODEL as MPA  # noqa: E402  (the package gouge's)
 
 MIGRATIONS = [os.path.join(ROOT, "db", "migrations", f)
               for f in ("0001_init.sql", "0002_weakening.sql", "0003_clock_advance.sql")]
 MAKE_REPORT = os.path.join(ROOT, "reports", "make_report.py")
-MPA = 150.0
 
 AMPLITUDES = [1e-7, 1e-6, 1e-5, 4e-5]
 VIB_TIMES = {4.0: [1.5, 2.5, 3.5], 40.0: [1.2, 2.5, 3.8]}
