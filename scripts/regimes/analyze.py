@@ -19,7 +19,10 @@ ap.add_argument('t_to', type=float, nargs='?', default=1e30)
 ap.add_argument('--png'); ap.add_argument('--title', default='')
 ap.add_argument('--drop', type=float, default=0.01)
 a = ap.parse_args()
-s = gouge.run_file(a.run).series_arrays()
+try:
+    s = gouge.run_file(a.run).series_arrays()
+except gouge.BadInput as e:
+    sys.stderr.write("analyze.py: %s\n" % e); sys.exit(2)
 t = s['time'][:]; m = (t >= a.t_from) & (t <= a.t_to)
 t = t[m]; mu = s['mu'][:][m]; K = s['kinetic_energy'][:][m]; sg = s['normal_stress'][:][m]
 r = regime.summary(t, mu, K, drop=a.drop)

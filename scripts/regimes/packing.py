@@ -4,7 +4,11 @@ packing.py RUN.h5 LX"""
 import os, sys, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import gouge
-st = gouge.run_file(sys.argv[1]).state(); lx = float(sys.argv[2])
+try:
+    st = gouge.run_file(sys.argv[1]).state()
+    lx = float(sys.argv[2])
+except gouge.BadInput as e:
+    sys.stderr.write("packing.py: %s\n" % e); sys.exit(2)
 x = st['position'][:]; r = st['radius'][:]; g = st['group'][:]
 # gouge group: the most common group
 vals, cnt = np.unique(g, return_counts=True); gg = vals[np.argmax(cnt)]

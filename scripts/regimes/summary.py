@@ -3,7 +3,10 @@
 import os, sys, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import gouge
-s = gouge.run_file(sys.argv[1]).series_arrays()
+try:
+    s = gouge.run_file(sys.argv[1]).series_arrays()
+except gouge.BadInput as e:
+    sys.stderr.write("summary.py: %s\n" % e); sys.exit(2)
 t0 = float(sys.argv[2]) if len(sys.argv) > 2 else -1e9
 rows = int(sys.argv[3]) if len(sys.argv) > 3 else 30
 t = s['time'][:]; m = t >= t0
