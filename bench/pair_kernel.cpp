@@ -1,7 +1,7 @@
 // The contact kernel alone on warm data: evaluate_batch (the Hooke + Cundall-Strack law with its
 // contact geometry, exactly as the pair loop runs it) on one batch of 64 touching pairs that stays
 // in L1, against what this core can do at all: the throughput of division, square root and
-// multiply + add in the same kind of SIMD loop. For the roofline of docs/profile.md.
+// multiply + add in the same kind of SIMD loop. For the roofline of docs/results/profile.md.
 //
 // usage: bench_pair_kernel [--repeats N]   (N batches per timing, default 200000)
 

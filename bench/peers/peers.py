@@ -23,7 +23,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 
-# The physics every code is given (SPEC §2-4).
+# The physics every code is given (the paper's; docs/reference/units.md).
 KN = KS = 5.954e7  # gouge-gouge and gouge-layer contacts, literal (no radius scaling)
 K_WALL = 5.954e7  # frictionless elastic Z walls
 K_BLOCK = 2.9775e7  # layer-layer contacts: elastic repulsion (both sides kinematic)

@@ -1,4 +1,4 @@
-"""Cross-code shear check: gouge against ESyS-Particle (and LIGGGHTS) on one sheared layer (issue 13).
+"""Cross-code shear check: gouge against ESyS-Particle (and LIGGGHTS) on one sheared layer.
 
 Run through bench/validate/run; what is compared and how to read it: bench/validate/README.md.
 The layer is the paper scene at Lx = 24 consolidated by gouge at 40 MPa (the peer benchmark's base

@@ -1,7 +1,7 @@
 -- gouge results store, schema version 1.
 -- The database is an index of the campaign folder: every run folder describes itself (run.json),
 -- so the database can be rebuilt from the folder. Units are model units (L0, t0, M0) unless the
--- column name says otherwise (_mpa: MPa, _s: wall-clock seconds). Definitions: db/README.md.
+-- column name says otherwise (_mpa: MPa, _s: wall-clock seconds). Definitions: docs/reference/database.md.
 
 CREATE TABLE campaigns (
     id          INTEGER PRIMARY KEY,
@@ -50,7 +50,7 @@ CREATE TABLE fork_points (
     PRIMARY KEY (reference_id, vibration_index)
 );
 
--- Event measures of a perturbed run against its time-aligned reference (db/README.md).
+-- Event measures of a perturbed run against its time-aligned reference (docs/reference/database.md).
 CREATE TABLE measures (
     run_id              TEXT PRIMARY KEY REFERENCES runs(id),
     window_begin        REAL NOT NULL,     -- W = [t' - 4 tau, t' + T + 4 tau] (t0)

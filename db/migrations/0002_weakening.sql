@@ -1,5 +1,5 @@
--- gouge results store, schema version 2 (issue 14): twins of the control and the measures of
--- weakening. Definitions: db/README.md. Rows written by schema 1 keep NULL in the new columns.
+-- gouge results store, schema version 2: twins of the control and the measures of
+-- weakening. Definitions: docs/reference/database.md. Rows written by schema 1 keep NULL in the new columns.
 
 -- perturbed, amplitude 0: the k-th twin (1..) of the control, forked with one gouge particle
 -- nudged at round-off level; NULL for every other run (the control is amplitude 0, twin NULL)

@@ -1,6 +1,6 @@
--- gouge results store, schema version 3 (issue 14): the clock advance of the next slip at
+-- gouge results store, schema version 3: the clock advance of the next slip at
 -- stick-slip, for the perturbed runs a campaign's `clock_advance` continues until the reference's
--- next slip. Definitions: db/README.md. Other rows keep NULL.
+-- next slip. Definitions: docs/reference/database.md. Other rows keep NULL.
 
 ALTER TABLE measures ADD COLUMN next_slip REAL;      -- start of this run's first slip after W (t0)
 ALTER TABLE measures ADD COLUMN ref_next_slip REAL;  -- the same in the reference

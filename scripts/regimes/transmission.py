@@ -23,7 +23,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cli import BadInput, guarded  # noqa: E402
 
-# /state/group codes (docs/file-format.md) of the parts whose motion is reported.
+# /state/group codes (docs/reference/run-file.md) of the parts whose motion is reported.
 PARTS = {"substrate_roughness": 2, "gouge": 0, "driver_roughness": 4}
 SAMPLES_PER_PERIOD = 16
 PERIODS = 3

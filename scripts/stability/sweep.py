@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Where each integrator fails: the paper scene run at time steps from the paper's up to past the
-single-contact estimate sqrt(m/k), with symplectic Euler and velocity Verlet (issue 15, item 5).
+single-contact estimate sqrt(m/k), with symplectic Euler and velocity Verlet (docs/results/fidelity.md, Stability).
 
 Each trial is what a user running that step would do: CONSOLIDATION t0 of the campaign's
 consolidation at 40 MPa (its servos and damping 100; campaigns/paper.json; a fixed length, where

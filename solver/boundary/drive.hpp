@@ -36,7 +36,7 @@ struct VelocityRamp {
     }
 };
 
-// The paper's boundary vibration (SPEC §5; Ferdowsi et al. 2013, Eqs. 1-2):
+// The paper's boundary vibration (Ferdowsi et al. 2013, Eqs. 1-2; docs/reference/units.md):
 //   u(t) = A f(t) sin(omega (t - t')),  f(t) = [tanh((t - t')/tau) - tanh((t - t' - T)/tau)] / 2,
 // omega = 2 pi f0. The paper's Eq. 1 is the per-step increment of this u.
 struct Vibration {
@@ -61,7 +61,7 @@ struct Vibration {
         const double df = 0.5 / tau * (1.0 / (c1 * c1) - 1.0 / (c2 * c2));
         return amplitude * (df * std::sin(omega * s) + envelope(t) * omega * std::cos(omega * s));
     }
-    // The vibration window (SPEC: f is non-negligible from 4 tau before to T + 4 tau after), where
+    // The vibration window (f is non-negligible from 4 tau before to T + 4 tau after), where
     // drops and energies are measured. At its edges f = 3.3e-4 (tau = 0.01, T = 0.02); it falls
     // by e^2 per tau beyond them (2e-9 at 10 tau before t', where campaigns fork).
     double window_begin() const { return t_prime - 4.0 * tau; }

@@ -1,8 +1,8 @@
 #pragma once
 // Unbreakable radial bond between two block particles (Place & Mora 1999; Wang et al. 2006):
 //   F = kr * (d - r0) along the centre line, in tension and in compression.
-// r0 is the equilibrium length, ri + rj by the paper's definition (SPEC §3). No moment: block
-// particles do not rotate.
+// r0 is the equilibrium length, ri + rj by the paper's definition (docs/reference/units.md). No
+// moment: block particles do not rotate.
 
 #include "core/types.hpp"
 

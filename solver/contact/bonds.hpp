@@ -32,7 +32,7 @@ struct Bonds {
 };
 
 // Bonds every pair of particles of the same block (both non-gouge) whose gap is below
-// tolerance * (ri + rj). Equilibrium length ri + rj (SPEC §3).
+// tolerance * (ri + rj). Equilibrium length ri + rj (the paper's).
 Bonds make_bonds(const Particles& p, const Box& box, double tolerance, double kr);
 
 }  // namespace gouge

@@ -26,8 +26,8 @@
 
 namespace gouge {
 
-// Stiffness convention (SPEC §3): literal constants, or ESyS-Particle's radius scaling
-// (pair k = K (ri + rj) / 4, wall k = pi r K).
+// Stiffness convention (docs/reference/units.md): literal constants, or ESyS-Particle's radius
+// scaling (pair k = K (ri + rj) / 4, wall k = pi r K).
 enum class StiffnessScaling : std::uint8_t { none, radius };
 
 // State of a pair at the last evaluation, for the observables.

@@ -11,7 +11,8 @@
 
 namespace gouge {
 
-// 128 pairs: on the paper scene 2-3 % faster than 64 (fewer batch ends; docs/benchmarks.md).
+// 128 pairs: on the paper scene 2-3 % faster than 64 (fewer batch ends;
+// docs/results/benchmarks.md).
 constexpr int pair_batch_size = 128;
 // The SIMD loop runs over whole vectors: a batch's count is rounded up to this many lanes (8
 // doubles, the widest vector), and the lanes past the count compute on whatever the arrays hold

@@ -47,7 +47,7 @@ struct Particles {
 void set_mass_from_density(Particles& p, double density);
 
 // ESyS-Particle's default for spheres created without a mass: m = rho r^3 (no 4/3 pi),
-// I = (2/5) m r^2 (docs/scene.md, "mass").
+// I = (2/5) m r^2 (docs/reference/scene.md, "mass").
 void set_mass_r_cubed(Particles& p, double density);
 
 }  // namespace gouge

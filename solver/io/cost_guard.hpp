@@ -2,7 +2,7 @@
 // Input that parses but asks for the absurd is refused before anything is allocated or looped
 // over (ConfigError: exit 2), by two stated rules, both lifted by `dem run --force`:
 //   - memory: the estimated particles x 2 kB (a run holds ~0.4-1.4 kB per particle, pairs and
-//     history included: docs/benchmarks.md) must fit in half of this machine's RAM;
+//     history included: docs/results/benchmarks.md) must fit in half of this machine's RAM;
 //   - length: particles x steps must stay below 1e13 particle-steps (at 1e7 particle-steps/s on
 //     one core, about 12 days).
 // A genuine 1e6-particle scene passes both; dt = 1e-300 or a layer of 1e-9-sized grains does not.

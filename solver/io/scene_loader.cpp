@@ -389,7 +389,7 @@ std::string check_time_step(const Simulation& sim, double dt_safety, const std::
              << est.coordination << " springs" << (est.rotates ? " and spinning" : "")
              << " (within the guard's " << dt_safety
              << " x sqrt(m/k) = " << dt_safety * est.critical_dt
-             << "; docs/fidelity.md, Stability: where runs really fail); watch the energy";
+             << "; docs/results/fidelity.md, Stability: where runs really fail); watch the energy";
         return warn.str();
     }
     std::ostringstream msg;

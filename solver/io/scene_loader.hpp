@@ -1,5 +1,5 @@
 #pragma once
-// Scene JSON -> a ready Simulation. The keys are documented in docs/scene.md; every problem is
+// Scene JSON -> a ready Simulation. The keys are documented in docs/reference/scene.md; every problem is
 // reported together, naming the file, the JSON path and what was expected.
 
 #include "engine/runner.hpp"
@@ -15,7 +15,7 @@ namespace gouge {
 
 // The guard refuses dt > dt_safety x sqrt(m/k) by default at 0.75: on the paper scene both
 // integrators blow up at 1.3 and run at 1.2, and symplectic Euler heats the layer from 0.9
-// (docs/fidelity.md, "Stability"); the paper's step is 0.34. Past StabilityEstimate::estimate_dt
+// (docs/results/fidelity.md, "Stability"); the paper's step is 0.34. Past StabilityEstimate::estimate_dt
 // (0.55 there) it warns.
 inline constexpr double default_dt_safety = 0.75;
 

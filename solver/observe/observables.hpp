@@ -1,13 +1,13 @@
 #pragma once
-// Observables of SPEC §6. They read the state and never change it. Sums run serially in
-// particle order, so a sample is the same at any thread count.
+// Observables (docs/reference/units.md, "Observables"). They read the state and never change it.
+// Sums run serially in particle order, so a sample is the same at any thread count.
 //
 //   mu              = tau / sigma, from the force the system exerts on the stress set (the
 //                     driving block's outer layer): tau = -F_x / A, sigma = F_y / A, A = Lx * Lz
 //   kinetic_energy  = sum over gouge of m v^2 / 2 + I w^2 / 2
 //   kinetic_energy_bulk = the same without the 5 largest particle contributions: with no
 //                     damping one spinning rattler can hold most of the background and hide the
-//                     layer's (../shared/notes/kinetic-energy-background.md); a burst of a slip
+//                     layer's (docs/reference/units.md, "Kinetic energy"); a burst of a slip
 //                     is spread over many particles and stays
 //   slip_stick_ratio= slipping / sticking contacts among touching pairs with a gouge particle
 //   thickness       = mean Y of the top set minus mean Y of the bottom set

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's constants (Ferdowsi et al. 2013, §2; SPEC §1-§4), in model units
+// The paper's constants (Ferdowsi et al. 2013, §2; docs/reference/units.md), in model units
 // (L0 = 150 um, t0 = 1 s, M0 = 1 kg; 1 MPa = 150 stress units).
 
 namespace gouge::paper {

@@ -1,7 +1,8 @@
 #pragma once
-// The paper's geometry (Ferdowsi et al. 2013, §2; SPEC §2): a substrate and a driving block, each
-// an outer HCP layer of r = 1 spheres plus an inner roughness layer (radii U[0.3, 1.0]), and a
-// gouge layer (radii U[0.35, 0.55]) between them; periodic in X, Z walls. Deterministic per seed.
+// The paper's geometry (Ferdowsi et al. 2013, §2; docs/reference/units.md): a substrate and a
+// driving block, each an outer HCP layer of r = 1 spheres plus an inner roughness layer (radii
+// U[0.3, 1.0]), and a gouge layer (radii U[0.35, 0.55]) between them; periodic in X, Z walls.
+// Deterministic per seed.
 //
 // HCP: hexagonal sheets in the X–Z plane, rows of lx/2 spheres along X (35 for lx = 70), rows
 // sqrt(3) apart in Z, the three rows fitting Lz = 2 + 2 sqrt(3) exactly; sheets stacked in Y at

@@ -1,8 +1,8 @@
-// The measures of weakening (issue 14) on synthetic series sampled at the solver's dt: the
-// perturbed run's μ is the control's minus a reversible response to the vibration, built from the
-// solver's own drive u(t) = A f(t) sin(ω(t − t′)) (boundary/drive.hpp): a term at f0, one at 2 f0
-// and a mean shift ∝ A² f(t)². Optionally a step (weakening that stays). Twins differ from the
-// control by a slow drift (two chaotic runs drifting apart).
+// The measures of weakening (docs/reference/database.md) on synthetic series sampled at the
+// solver's dt: the perturbed run's μ is the control's minus a reversible response to the vibration,
+// built from the solver's own drive u(t) = A f(t) sin(ω(t − t′)) (boundary/drive.hpp): a term at
+// f0, one at 2 f0 and a mean shift ∝ A² f(t)². Optionally a step (weakening that stays). Twins
+// differ from the control by a slow drift (two chaotic runs drifting apart).
 
 #include "boundary/drive.hpp"
 #include "core/errors.hpp"

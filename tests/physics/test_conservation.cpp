@@ -72,7 +72,7 @@ double energy_drift(Integrator integ, double dt, int steps) {
 }
 
 TEST(Conservation, EnergyDriftOfAFrictionlessGasIsBoundedPerIntegrator) {
-    // Bounds from docs/accuracy.md (bench/energy_drift charts them against dt).
+    // Bounds from docs/results/validation.md (bench/energy_drift charts them against dt).
     // dt = 1e-4 is 0.075 sqrt(m/k) of the smallest sphere here, the paper's ratio 0.27 / 3.6.
     const double vv = energy_drift(Integrator::velocity_verlet, 1e-4, 100000);
     const double se = energy_drift(Integrator::symplectic_euler, 1e-4, 100000);

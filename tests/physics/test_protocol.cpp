@@ -1,6 +1,6 @@
 // The paper's protocol on the smoke scene: consolidation reaches sigma_n, shear at constant normal
-// load holds it, the friction coefficient is in a plausible band and every observable of SPEC §6
-// is in the output.
+// load holds it, the friction coefficient is in a plausible band and every observable
+// (docs/reference/units.md) is in the output.
 
 #include "engine/runner.hpp"
 #include "io/drive_reader.hpp"

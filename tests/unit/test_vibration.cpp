@@ -1,4 +1,4 @@
-// The boundary vibration of SPEC §5, evaluated from absolute time.
+// The boundary vibration (docs/reference/units.md), evaluated from absolute time.
 
 #include "boundary/boundary_set.hpp"
 #include "support/systems.hpp"
