@@ -26,7 +26,8 @@ namespace gouge {
 // Z springs of stiffness k, times 1 + m r^2 / I = 3.5 for a particle that rotates (its spin
 // against its contacts' tangential springs), with Z the larger of a dense packing's coordination
 // (nominal_coordination) and the particle's bond count. Prescribed particles are left out of it.
-// It is a pessimistic bound: docs/results/fidelity.md, "Stability", measures where runs really fail.
+// It is a pessimistic bound: docs/results/fidelity.md, "Stability", measures where runs really
+// fail.
 struct StabilityEstimate {
     double critical_dt = 0.0;  // min over particles of sqrt(m / k_max)
     Id particle = -1;          // where it is reached

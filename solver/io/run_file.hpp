@@ -1,6 +1,6 @@
 #pragma once
-// Run files and checkpoints: one HDF5 layout for both (docs/reference/run-file.md). A run file written
-// with --out is a valid checkpoint of its last step.
+// Run files and checkpoints: one HDF5 layout for both (docs/reference/run-file.md). A run file
+// written with --out is a valid checkpoint of its last step.
 //
 // Everything the next step depends on is stored in binary: particle state (with forces, for
 // velocity Verlet), bonds, contact history keyed by the particle ids, the positions of the last

@@ -1,6 +1,6 @@
 #pragma once
-// Scene JSON -> a ready Simulation. The keys are documented in docs/reference/scene.md; every problem is
-// reported together, naming the file, the JSON path and what was expected.
+// Scene JSON -> a ready Simulation. The keys are documented in docs/reference/scene.md; every
+// problem is reported together, naming the file, the JSON path and what was expected.
 
 #include "engine/runner.hpp"
 #include "engine/simulation.hpp"
@@ -15,8 +15,8 @@ namespace gouge {
 
 // The guard refuses dt > dt_safety x sqrt(m/k) by default at 0.75: on the paper scene both
 // integrators blow up at 1.3 and run at 1.2, and symplectic Euler heats the layer from 0.9
-// (docs/results/fidelity.md, "Stability"); the paper's step is 0.34. Past StabilityEstimate::estimate_dt
-// (0.55 there) it warns.
+// (docs/results/fidelity.md, "Stability"); the paper's step is 0.34. Past
+// StabilityEstimate::estimate_dt (0.55 there) it warns.
 inline constexpr double default_dt_safety = 0.75;
 
 struct LoadedScene {
