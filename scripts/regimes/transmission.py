@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import gouge  # noqa: E402  the one reader of run files
 from cli import BadInput, guarded  # noqa: E402
 
-# /state/group codes (docs/file-format.md) of the parts whose motion is reported.
+# /state/group codes (docs/reference/run-file.md) of the parts whose motion is reported.
 PARTS = {"substrate_roughness": 2, "gouge": 0, "driver_roughness": 4}
 SAMPLES_PER_PERIOD = 16
 PERIODS = 3
