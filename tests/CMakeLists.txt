@@ -73,3 +73,12 @@ if(GOUGE_PYTHON)
                      $<TARGET_FILE:dem>)
     set_tests_properties(stability_sweep PROPERTIES LABELS reports TIMEOUT 300)
 endif()
+
+# The CI's source checks, each made to fail on its own fixture (label ci).
+if(GOUGE_PYTHON)
+    add_test(NAME ci_function_length
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/.ci/function-length --self-test)
+    add_test(NAME ci_include_check
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/.ci/include-check --self-test)
+    set_tests_properties(ci_function_length ci_include_check PROPERTIES LABELS ci TIMEOUT 60)
+endif()

@@ -3,12 +3,12 @@
 
 #include "app/campaign_folder.hpp"
 #include "app/report_command.hpp"
-#include "app/skin_option.hpp"
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
 #include "core/stop.hpp"
 #include "db/migrations.hpp"
 #include "db/store.hpp"
+#include "engine/skin_option.hpp"
 #include "farm/farm.hpp"
 #include "farm/mpi_farm.hpp"
 #include "farm/scheduler.hpp"

@@ -1,10 +1,10 @@
 // dem: one run of the solver. Thin: parse arguments, call the library, map errors to exit codes
 // (0 ok, 1 run failed, 2 bad input, 128 + signal when SIGINT or SIGTERM stopped it).
 
-#include "app/skin_option.hpp"
 #include "core/errors.hpp"
 #include "core/stop.hpp"
 #include "engine/runner.hpp"
+#include "engine/skin_option.hpp"
 #include "io/cost_guard.hpp"
 #include "io/drive_reader.hpp"
 #include "io/inspect.hpp"

@@ -94,6 +94,147 @@ void fsync_path(const std::string& path) {
     if (rc != 0) throw IoError(path + ": fsync failed" + cause);
 }
 
+void write_header(const h5::File& f, const Simulation& sim, const json& scene,
+                  const Provenance& prov) {
+    h5::attr(f, "/", "format", std::string("gouge-run"));
+    h5::attr(f, "/", "format_version", run_file_format_version);
+    h5::attr(f, "/", "gouge_version", prov.gouge_version);
+    h5::attr(f, "/", "git_hash", prov.git_hash);
+    h5::attr(f, "/", "scene_hash", prov.scene_hash);
+    h5::attr(f, "/", "run_id", prov.run_id);
+    h5::attr(f, "/", "time", sim.time());
+    h5::attr(f, "/", "step", static_cast<std::int64_t>(sim.step));
+    h5::attr(f, "/", "particles", static_cast<std::int64_t>(sim.p.size()));
+    h5::attr(f, "/", "created", static_cast<std::int64_t>(std::time(nullptr)));
+    h5::write_string(f, "/scene", scene.dump(1));
+}
+
+void write_run_control(const h5::File& f, const Simulation& sim) {
+    h5::make_group(f, "/run");
+    scalar(f, "/run/step", static_cast<double>(sim.step));
+    scalar(f, "/run/dt", sim.dt);
+    scalar(f, "/run/integrator", sim.integrator == Integrator::velocity_verlet ? 1 : 0);
+    scalar(f, "/run/sample_every", static_cast<double>(sim.sample_every));
+    scalar(f, "/run/skin", sim.skin);
+    scalar(f, "/run/forces_current", sim.forces_current ? 1 : 0);
+    scalar(f, "/run/periodic_x", sim.box.periodic_x ? 1 : 0);
+    scalar(f, "/run/lx", sim.box.lx);
+    scalar(f, "/run/stress_set", sim.observe.stress_set);
+    scalar(f, "/run/bottom_set", sim.observe.bottom_set);
+    scalar(f, "/run/area", sim.observe.area);
+    std::vector<double> windows;
+    for (const auto& [a, b] : sim.dense_windows) windows.push_back(a), windows.push_back(b);
+    h5::write(f, "/run/dense_windows", windows.data(), sim.dense_windows.size(), 2);
+}
+
+void write_state(const h5::File& f, const Particles& p) {
+    const size_t n = static_cast<size_t>(p.size());
+    h5::make_group(f, "/state");
+    h5::write(f, "/state/id", p.id.data(), n);
+    std::vector<std::int32_t> groups(n);
+    for (size_t i = 0; i < n; ++i) groups[i] = group_code(p.group[i]);
+    h5::write(f, "/state/group", groups.data(), n);
+    h5::write(f, "/state/radius", p.radius.data(), n);
+    h5::write(f, "/state/mass", p.mass.data(), n);
+    h5::write(f, "/state/inv_mass", p.inv_mass.data(), n);
+    h5::write(f, "/state/inv_inertia", p.inv_inertia.data(), n);
+    h5::write(f, "/state/position", p.x.data(), n, 3);
+    h5::write(f, "/state/velocity", p.v.data(), n, 3);
+    h5::write(f, "/state/angular_velocity", p.w.data(), n, 3);
+    h5::write(f, "/state/force", p.f.data(), n, 3);
+    h5::write(f, "/state/torque", p.torque.data(), n, 3);
+}
+
+void write_forcefield(const h5::File& f, const ForceField& ff) {
+    h5::make_group(f, "/forcefield");
+    std::vector<double> mat;
+    json names = json::array();
+    for (size_t k = 0; k < ff.material.size(); ++k) {
+        const auto& m = ff.material[k];
+        mat.insert(mat.end(), {m.kn, m.ks, m.mu_static, m.mu_dynamic});
+        names.push_back(ff.law_name[k]);
+    }
+    h5::write(f, "/forcefield/materials", mat.data(), ff.material.size(), 4);
+    std::vector<double> restitution;
+    for (const auto& m : ff.material) restitution.push_back(m.restitution);
+    h5::write(f, "/forcefield/restitution", restitution.data(), restitution.size());
+    h5::write_string(f, "/forcefield/law_names", names.dump());
+    std::vector<double> walls;
+    for (const auto& w : ff.walls)
+        walls.insert(walls.end(), {double(w.axis), w.position, w.side, w.k});
+    h5::write(f, "/forcefield/walls", walls.data(), ff.walls.size(), 4);
+    scalar(f, "/forcefield/scaling", ff.scaling == StiffnessScaling::radius ? 1 : 0);
+    scalar(f, "/forcefield/damping", ff.damping);
+    scalar(f, "/forcefield/local_damping", ff.local_damping);
+}
+
+void write_bonds(const h5::File& f, const Bonds& b, const Particles& p) {
+    h5::make_group(f, "/bonds");
+    std::vector<Id> bi(b.size()), bj(b.size());
+    for (Index k = 0; k < b.size(); ++k) bi[k] = p.id[b.i[k]], bj[k] = p.id[b.j[k]];
+    h5::write(f, "/bonds/i", bi.data(), bi.size());
+    h5::write(f, "/bonds/j", bj.data(), bj.size());
+    h5::write(f, "/bonds/r0", b.r0.data(), b.r0.size());
+    h5::write(f, "/bonds/shift_x", b.shift_x.data(), b.shift_x.size());
+    scalar(f, "/bonds/kr", b.law.kr);
+}
+
+// The pair list's last build positions, and the contact history of the pairs that have one,
+// keyed by the particle ids.
+void write_pairs(const h5::File& f, const PairList& pl, const Particles& p) {
+    h5::make_group(f, "/pairs");
+    h5::write(f, "/pairs/x_at_build", pl.x_at_build.data(),
+              static_cast<size_t>(pl.x_at_build.cols()), 3);
+    std::vector<Id> owner, partner;
+    std::vector<double> spring;
+    std::vector<std::uint8_t> sliding;
+    for (Index i = 0; i < p.size(); ++i) {
+        for (Index k = pl.owner_begin(i); k < pl.owner_end(i); ++k) {
+            const ShearHistory& h = pl.history[k];
+            if (h.spring.isZero(0.0) && !h.sliding) continue;
+            owner.push_back(p.id[i]);
+            partner.push_back(p.id[pl.partner[k]]);
+            spring.insert(spring.end(), {h.spring[0], h.spring[1], h.spring[2]});
+            sliding.push_back(h.sliding ? 1 : 0);
+        }
+    }
+    h5::write(f, "/pairs/owner", owner.data(), owner.size());
+    h5::write(f, "/pairs/partner", partner.data(), partner.size());
+    h5::write(f, "/pairs/shear_spring", spring.data(), sliding.size(), 3);
+    h5::write(f, "/pairs/sliding", sliding.data(), sliding.size());
+    scalar(f, "/pairs/builds", static_cast<double>(pl.builds));
+}
+
+void write_boundary_sets(const h5::File& f, const std::vector<BoundarySet>& sets,
+                         const Particles& p) {
+    h5::make_group(f, "/boundary");
+    json set_names = json::array();
+    for (size_t s = 0; s < sets.size(); ++s) {
+        const BoundarySet& bs = sets[s];
+        set_names.push_back(bs.name);
+        const std::string g = "/boundary/" + std::to_string(s);
+        h5::make_group(f, g);
+        h5::attr(f, g, "name", bs.name);
+        h5::attr(f, g, "internal_forces", static_cast<std::int64_t>(bs.internal_forces));
+        if (bs.tethered()) h5::attr(f, g, "tether", bs.tether);
+        std::vector<Id> ids;
+        for (Index i : bs.members) ids.push_back(p.id[i]);
+        h5::write(f, g + "/members", ids.data(), ids.size());
+        h5::write(f, g + "/x0", bs.x0.data(), ids.size(), 3);
+        double motion[3 * motion_width] = {};
+        for (int a = 0; a < 3; ++a) pack_motion(bs.axis[a], motion + a * motion_width);
+        h5::write(f, g + "/motion", motion, 3, motion_width);
+    }
+    h5::write_string(f, "/boundary/names", set_names.dump());
+}
+
+void write_series(const h5::File& f, const Series& series) {
+    h5::make_group(f, "/series");
+    for (size_t c = 0; c < series.names.size(); ++c)
+        h5::write(f, "/series/" + series.names[c], series.columns[c].data(),
+                  series.columns[c].size());
+}
+
 }  // namespace
 
 // The serial HDF5 library is not thread-safe: one file operation at a time in this process.
@@ -108,130 +249,14 @@ void write_run_file(const std::string& path, const Simulation& sim, const json& 
     const std::string tmp = path + ".tmp";
     try {
         h5::File f = h5::File::create(tmp);
-        const Particles& p = sim.p;
-        const size_t n = static_cast<size_t>(p.size());
-        h5::attr(f, "/", "format", std::string("gouge-run"));
-        h5::attr(f, "/", "format_version", run_file_format_version);
-        h5::attr(f, "/", "gouge_version", prov.gouge_version);
-        h5::attr(f, "/", "git_hash", prov.git_hash);
-        h5::attr(f, "/", "scene_hash", prov.scene_hash);
-        h5::attr(f, "/", "run_id", prov.run_id);
-        h5::attr(f, "/", "time", sim.time());
-        h5::attr(f, "/", "step", static_cast<std::int64_t>(sim.step));
-        h5::attr(f, "/", "particles", static_cast<std::int64_t>(n));
-        h5::attr(f, "/", "created", static_cast<std::int64_t>(std::time(nullptr)));
-        h5::write_string(f, "/scene", scene.dump(1));
-
-        h5::make_group(f, "/run");
-        scalar(f, "/run/step", static_cast<double>(sim.step));
-        scalar(f, "/run/dt", sim.dt);
-        scalar(f, "/run/integrator", sim.integrator == Integrator::velocity_verlet ? 1 : 0);
-        scalar(f, "/run/sample_every", static_cast<double>(sim.sample_every));
-        scalar(f, "/run/skin", sim.skin);
-        scalar(f, "/run/forces_current", sim.forces_current ? 1 : 0);
-        scalar(f, "/run/periodic_x", sim.box.periodic_x ? 1 : 0);
-        scalar(f, "/run/lx", sim.box.lx);
-        scalar(f, "/run/stress_set", sim.observe.stress_set);
-        scalar(f, "/run/bottom_set", sim.observe.bottom_set);
-        scalar(f, "/run/area", sim.observe.area);
-        std::vector<double> windows;
-        for (const auto& [a, b] : sim.dense_windows) windows.push_back(a), windows.push_back(b);
-        h5::write(f, "/run/dense_windows", windows.data(), sim.dense_windows.size(), 2);
-
-        h5::make_group(f, "/state");
-        h5::write(f, "/state/id", p.id.data(), n);
-        std::vector<std::int32_t> groups(n);
-        for (size_t i = 0; i < n; ++i) groups[i] = group_code(p.group[i]);
-        h5::write(f, "/state/group", groups.data(), n);
-        h5::write(f, "/state/radius", p.radius.data(), n);
-        h5::write(f, "/state/mass", p.mass.data(), n);
-        h5::write(f, "/state/inv_mass", p.inv_mass.data(), n);
-        h5::write(f, "/state/inv_inertia", p.inv_inertia.data(), n);
-        h5::write(f, "/state/position", p.x.data(), n, 3);
-        h5::write(f, "/state/velocity", p.v.data(), n, 3);
-        h5::write(f, "/state/angular_velocity", p.w.data(), n, 3);
-        h5::write(f, "/state/force", p.f.data(), n, 3);
-        h5::write(f, "/state/torque", p.torque.data(), n, 3);
-
-        const ForceField& ff = sim.ff;
-        h5::make_group(f, "/forcefield");
-        std::vector<double> mat;
-        json names = json::array();
-        for (size_t k = 0; k < ff.material.size(); ++k) {
-            const auto& m = ff.material[k];
-            mat.insert(mat.end(), {m.kn, m.ks, m.mu_static, m.mu_dynamic});
-            names.push_back(ff.law_name[k]);
-        }
-        h5::write(f, "/forcefield/materials", mat.data(), ff.material.size(), 4);
-        std::vector<double> restitution;
-        for (const auto& m : ff.material) restitution.push_back(m.restitution);
-        h5::write(f, "/forcefield/restitution", restitution.data(), restitution.size());
-        h5::write_string(f, "/forcefield/law_names", names.dump());
-        std::vector<double> walls;
-        for (const auto& w : ff.walls)
-            walls.insert(walls.end(), {double(w.axis), w.position, w.side, w.k});
-        h5::write(f, "/forcefield/walls", walls.data(), ff.walls.size(), 4);
-        scalar(f, "/forcefield/scaling", ff.scaling == StiffnessScaling::radius ? 1 : 0);
-        scalar(f, "/forcefield/damping", ff.damping);
-        scalar(f, "/forcefield/local_damping", ff.local_damping);
-
-        const Bonds& b = sim.bonds;
-        h5::make_group(f, "/bonds");
-        std::vector<Id> bi(b.size()), bj(b.size());
-        for (Index k = 0; k < b.size(); ++k) bi[k] = p.id[b.i[k]], bj[k] = p.id[b.j[k]];
-        h5::write(f, "/bonds/i", bi.data(), bi.size());
-        h5::write(f, "/bonds/j", bj.data(), bj.size());
-        h5::write(f, "/bonds/r0", b.r0.data(), b.r0.size());
-        h5::write(f, "/bonds/shift_x", b.shift_x.data(), b.shift_x.size());
-        scalar(f, "/bonds/kr", b.law.kr);
-
-        const PairList& pl = sim.pairs;
-        h5::make_group(f, "/pairs");
-        h5::write(f, "/pairs/x_at_build", pl.x_at_build.data(),
-                  static_cast<size_t>(pl.x_at_build.cols()), 3);
-        std::vector<Id> owner, partner;
-        std::vector<double> spring;
-        std::vector<std::uint8_t> sliding;
-        for (Index i = 0; i < p.size(); ++i) {
-            for (Index k = pl.owner_begin(i); k < pl.owner_end(i); ++k) {
-                const ShearHistory& h = pl.history[k];
-                if (h.spring.isZero(0.0) && !h.sliding) continue;
-                owner.push_back(p.id[i]);
-                partner.push_back(p.id[pl.partner[k]]);
-                spring.insert(spring.end(), {h.spring[0], h.spring[1], h.spring[2]});
-                sliding.push_back(h.sliding ? 1 : 0);
-            }
-        }
-        h5::write(f, "/pairs/owner", owner.data(), owner.size());
-        h5::write(f, "/pairs/partner", partner.data(), partner.size());
-        h5::write(f, "/pairs/shear_spring", spring.data(), sliding.size(), 3);
-        h5::write(f, "/pairs/sliding", sliding.data(), sliding.size());
-        scalar(f, "/pairs/builds", static_cast<double>(pl.builds));
-
-        h5::make_group(f, "/boundary");
-        json set_names = json::array();
-        for (size_t s = 0; s < sim.sets.size(); ++s) {
-            const BoundarySet& bs = sim.sets[s];
-            set_names.push_back(bs.name);
-            const std::string g = "/boundary/" + std::to_string(s);
-            h5::make_group(f, g);
-            h5::attr(f, g, "name", bs.name);
-            h5::attr(f, g, "internal_forces", static_cast<std::int64_t>(bs.internal_forces));
-            if (bs.tethered()) h5::attr(f, g, "tether", bs.tether);
-            std::vector<Id> ids;
-            for (Index i : bs.members) ids.push_back(p.id[i]);
-            h5::write(f, g + "/members", ids.data(), ids.size());
-            h5::write(f, g + "/x0", bs.x0.data(), ids.size(), 3);
-            double motion[3 * motion_width] = {};
-            for (int a = 0; a < 3; ++a) pack_motion(bs.axis[a], motion + a * motion_width);
-            h5::write(f, g + "/motion", motion, 3, motion_width);
-        }
-        h5::write_string(f, "/boundary/names", set_names.dump());
-
-        h5::make_group(f, "/series");
-        for (size_t c = 0; c < sim.series.names.size(); ++c)
-            h5::write(f, "/series/" + sim.series.names[c], sim.series.columns[c].data(),
-                      sim.series.columns[c].size());
+        write_header(f, sim, scene, prov);
+        write_run_control(f, sim);
+        write_state(f, sim.p);
+        write_forcefield(f, sim.ff);
+        write_bonds(f, sim.bonds, sim.p);
+        write_pairs(f, sim.pairs, sim.p);
+        write_boundary_sets(f, sim.sets, sim.p);
+        write_series(f, sim.series);
         h5::attr(f, "/", "complete", static_cast<std::int64_t>(1));
         f.flush();
         f.close();
@@ -299,13 +324,47 @@ Series read_series(const std::string& path, double* time) {
     return s;
 }
 
-RestoredRun read_run_file(const std::string& path) {
-    std::unique_lock<std::mutex> lock(hdf5_mutex());
-    h5::File f = h5::File::open_read(path);
-    const std::int64_t version = check_header(f, path);
+namespace {
 
-    RestoredRun out;
-    out.format_version = version;
+void need(const std::string& path, size_t got, size_t want, const std::string& what) {
+    if (got != want)
+        throw CorruptFileError(path + ": " + what + " has " + std::to_string(got) +
+                               " values, expected " + std::to_string(want));
+}
+
+void read_vector(const h5::File& f, const std::string& path, const std::string& name, Index n,
+                 VecX& dst) {
+    const auto v = h5::read_double(f, name);
+    need(path, v.size(), static_cast<size_t>(n), name);
+    dst = Eigen::Map<const VecX>(v.data(), n);
+}
+
+void read_matrix(const h5::File& f, const std::string& path, const std::string& name, Index cols,
+                 Mat3X& dst) {
+    const auto v = h5::read_double(f, name);
+    need(path, v.size(), 3 * static_cast<size_t>(cols), name);
+    dst = Eigen::Map<const Mat3X>(v.data(), 3, cols);
+}
+
+// The array index of each particle id of /state.
+class ParticleIndex {
+public:
+    explicit ParticleIndex(std::string path) : path_(std::move(path)) {}
+    void add(Id id, Index i) { index_of_[id] = i; }
+    Index operator()(Id id) const {
+        const auto it = index_of_.find(id);
+        if (it == index_of_.end())
+            throw CorruptFileError(path_ + ": refers to particle id " + std::to_string(id) +
+                                   " which is not in /state");
+        return it->second;
+    }
+
+private:
+    std::string path_;
+    std::unordered_map<Id, Index> index_of_;
+};
+
+void read_provenance(const h5::File& f, const std::string& path, RestoredRun& out) {
     out.provenance = {h5::attr_string(f, "/", "gouge_version"), h5::attr_string(f, "/", "git_hash"),
                       h5::attr_string(f, "/", "scene_hash"), h5::attr_string(f, "/", "run_id")};
     try {
@@ -313,7 +372,9 @@ RestoredRun read_run_file(const std::string& path) {
     } catch (const json::exception&) {
         throw CorruptFileError(path + ": /scene is not valid JSON");
     }
-    Simulation& sim = out.sim;
+}
+
+void read_run_control(const h5::File& f, Simulation& sim) {
     sim.step = static_cast<std::int64_t>(scalar(f, "/run/step"));
     sim.dt = scalar(f, "/run/dt");
     sim.integrator = scalar(f, "/run/integrator") != 0 ? Integrator::velocity_verlet
@@ -329,56 +390,36 @@ RestoredRun read_run_file(const std::string& path) {
     const auto windows = h5::read_double(f, "/run/dense_windows");
     for (size_t k = 0; k + 1 < windows.size(); k += 2)
         sim.dense_windows.emplace_back(windows[k], windows[k + 1]);
+}
 
-    Particles& p = sim.p;
+void read_state(const h5::File& f, const std::string& path, Particles& p, ParticleIndex& index) {
     const auto ids = h5::read_int64(f, "/state/id");
     const Index n = static_cast<Index>(ids.size());
     p.resize(n);
     p.id = ids;
     const auto groups = h5::read_int32(f, "/state/group");
-    auto need = [&](size_t got, size_t want, const char* what) {
-        if (got != want)
-            throw CorruptFileError(path + ": " + what + " has " + std::to_string(got) +
-                                   " values, expected " + std::to_string(want));
-    };
-    need(groups.size(), n, "/state/group");
-    std::unordered_map<Id, Index> index_of;
+    need(path, groups.size(), static_cast<size_t>(n), "/state/group");
     for (Index i = 0; i < n; ++i) {
         const auto g = group_from_code(groups[i]);
         if (!g) throw CorruptFileError(path + ": /state/group holds an unknown group code");
         p.group[i] = *g;
-        index_of[p.id[i]] = i;
+        index.add(p.id[i], i);
     }
-    auto vec = [&](const char* name, VecX& dst) {
-        const auto v = h5::read_double(f, name);
-        need(v.size(), n, name);
-        dst = Eigen::Map<const VecX>(v.data(), n);
-    };
-    auto mat = [&](const char* name, Mat3X& dst, Index cols) {
-        const auto v = h5::read_double(f, name);
-        need(v.size(), 3 * static_cast<size_t>(cols), name);
-        dst = Eigen::Map<const Mat3X>(v.data(), 3, cols);
-    };
-    vec("/state/radius", p.radius);
-    vec("/state/mass", p.mass);
-    vec("/state/inv_mass", p.inv_mass);
-    vec("/state/inv_inertia", p.inv_inertia);
-    mat("/state/position", p.x, n);
-    mat("/state/velocity", p.v, n);
-    mat("/state/angular_velocity", p.w, n);
-    mat("/state/force", p.f, n);
-    mat("/state/torque", p.torque, n);
-    auto index = [&](Id id) {
-        const auto it = index_of.find(id);
-        if (it == index_of.end())
-            throw CorruptFileError(path + ": refers to particle id " + std::to_string(id) +
-                                   " which is not in /state");
-        return it->second;
-    };
+    read_vector(f, path, "/state/radius", n, p.radius);
+    read_vector(f, path, "/state/mass", n, p.mass);
+    read_vector(f, path, "/state/inv_mass", n, p.inv_mass);
+    read_vector(f, path, "/state/inv_inertia", n, p.inv_inertia);
+    read_matrix(f, path, "/state/position", n, p.x);
+    read_matrix(f, path, "/state/velocity", n, p.v);
+    read_matrix(f, path, "/state/angular_velocity", n, p.w);
+    read_matrix(f, path, "/state/force", n, p.f);
+    read_matrix(f, path, "/state/torque", n, p.torque);
+}
 
-    ForceField& ff = sim.ff;
+void read_forcefield(const h5::File& f, std::int64_t version, const std::string& path,
+                     ForceField& ff) {
     const auto materials = h5::read_double(f, "/forcefield/materials");
-    need(materials.size(), 4 * ff.material.size(), "/forcefield/materials");
+    need(path, materials.size(), 4 * ff.material.size(), "/forcefield/materials");
     const json names = json::parse(h5::read_string(f, "/forcefield/law_names"), nullptr, false);
     for (size_t k = 0; k < ff.material.size(); ++k) {
         ff.material[k] = {materials[4 * k], materials[4 * k + 1], materials[4 * k + 2],
@@ -388,7 +429,7 @@ RestoredRun read_run_file(const std::string& path) {
     }
     if (version >= 2) {  // version 1 had no dashpots
         const auto restitution = h5::read_double(f, "/forcefield/restitution");
-        need(restitution.size(), ff.material.size(), "/forcefield/restitution");
+        need(path, restitution.size(), ff.material.size(), "/forcefield/restitution");
         for (size_t k = 0; k < ff.material.size(); ++k) ff.material[k].restitution = restitution[k];
     }
     const auto walls = h5::read_double(f, "/forcefield/walls");
@@ -400,70 +441,117 @@ RestoredRun read_run_file(const std::string& path) {
     ff.damping = scalar(f, "/forcefield/damping");
     // Version 2 added local damping; a version-1 file had none.
     ff.local_damping = version >= 2 ? scalar(f, "/forcefield/local_damping") : 0.0;
+}
 
+void read_bonds(const h5::File& f, const std::string& path, const ParticleIndex& index, Index n,
+                Bonds& bonds) {
     const auto bi = h5::read_int64(f, "/bonds/i"), bj = h5::read_int64(f, "/bonds/j");
     const auto r0 = h5::read_double(f, "/bonds/r0"), shift = h5::read_double(f, "/bonds/shift_x");
-    need(bj.size(), bi.size(), "/bonds/j");
-    need(r0.size(), bi.size(), "/bonds/r0");
-    need(shift.size(), bi.size(), "/bonds/shift_x");
-    sim.bonds.law.kr = scalar(f, "/bonds/kr");
-    for (size_t k = 0; k < bi.size(); ++k)
-        sim.bonds.add(index(bi[k]), index(bj[k]), r0[k], shift[k]);
-    sim.bonds.index(n);
+    need(path, bj.size(), bi.size(), "/bonds/j");
+    need(path, r0.size(), bi.size(), "/bonds/r0");
+    need(path, shift.size(), bi.size(), "/bonds/shift_x");
+    bonds.law.kr = scalar(f, "/bonds/kr");
+    for (size_t k = 0; k < bi.size(); ++k) bonds.add(index(bi[k]), index(bj[k]), r0[k], shift[k]);
+    bonds.index(n);
+}
 
+BoundarySet read_boundary_set(const h5::File& f, const std::string& path, const std::string& g,
+                              const ParticleIndex& index) {
+    BoundarySet bs;
+    // (absent from files written before sets could leave their internal forces out)
+    bs.internal_forces =
+        !h5::has_attr(f, g, "internal_forces") || h5::attr_int64(f, g, "internal_forces") != 0;
+    bs.tether = h5::has_attr(f, g, "tether") ? h5::attr_double(f, g, "tether") : 0.0;
+    if (!(bs.tether >= 0.0) || !std::isfinite(bs.tether))
+        throw CorruptFileError(path + ": " + g + ": tether stiffness " + std::to_string(bs.tether) +
+                               " is not a finite number >= 0");
+    for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
+    read_matrix(f, path, g + "/x0", static_cast<Index>(bs.members.size()), bs.x0);
+    const auto motion = h5::read_double(f, g + "/motion");
+    const size_t width =
+        motion.size() == 3 * motion_width_before_4 ? motion_width_before_4 : motion_width;
+    need(path, motion.size(), 3 * width, g + "/motion");
+    for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * width, width);
+    return bs;
+}
+
+void read_boundary_sets(const h5::File& f, const std::string& path, const ParticleIndex& index,
+                        std::vector<BoundarySet>& sets) {
     const json set_names = json::parse(h5::read_string(f, "/boundary/names"), nullptr, false);
     if (!set_names.is_array()) throw CorruptFileError(path + ": /boundary/names is not a list");
     for (size_t s = 0; s < set_names.size(); ++s) {
-        const std::string g = "/boundary/" + std::to_string(s);
-        BoundarySet bs;
-        bs.name = set_names[s].get<std::string>();
-        // (absent from files written before sets could leave their internal forces out)
-        bs.internal_forces =
-            !h5::has_attr(f, g, "internal_forces") || h5::attr_int64(f, g, "internal_forces") != 0;
-        bs.tether = h5::has_attr(f, g, "tether") ? h5::attr_double(f, g, "tether") : 0.0;
-        if (!(bs.tether >= 0.0) || !std::isfinite(bs.tether))
-            throw CorruptFileError(path + ": " + g + ": tether stiffness " +
-                                   std::to_string(bs.tether) + " is not a finite number >= 0");
-        for (Id id : h5::read_int64(f, g + "/members")) bs.members.push_back(index(id));
-        mat((g + "/x0").c_str(), bs.x0, static_cast<Index>(bs.members.size()));
-        const auto motion = h5::read_double(f, g + "/motion");
-        const size_t width =
-            motion.size() == 3 * motion_width_before_4 ? motion_width_before_4 : motion_width;
-        need(motion.size(), 3 * width, (g + "/motion").c_str());
-        for (int a = 0; a < 3; ++a) bs.axis[a] = unpack_motion(motion.data() + a * width, width);
-        sim.sets.push_back(std::move(bs));
+        const std::string name = set_names[s].get<std::string>();
+        BoundarySet bs = read_boundary_set(f, path, "/boundary/" + std::to_string(s), index);
+        bs.name = name;
+        sets.push_back(std::move(bs));
     }
+}
 
-    read_series_columns(f, version, path, sim.series);
-
-    // The pair list: rebuilt from the positions of its last build, then its history restored.
+// The pair list as stored: the positions of its last build and the contact history.
+struct StoredPairs {
     Mat3X x_at_build;
-    mat("/pairs/x_at_build", x_at_build, n);
-    const auto owner = h5::read_int64(f, "/pairs/owner"),
-               partner = h5::read_int64(f, "/pairs/partner");
-    const auto spring = h5::read_double(f, "/pairs/shear_spring");
-    const auto sliding = h5::read_uint8(f, "/pairs/sliding");
-    need(partner.size(), owner.size(), "/pairs/partner");
-    need(spring.size(), 3 * owner.size(), "/pairs/shear_spring");
-    need(sliding.size(), owner.size(), "/pairs/sliding");
-    const double builds = scalar(f, "/pairs/builds");
-    f.close();
-    lock.unlock();  // the rest touches no file
-    sim.prepare(&x_at_build);
-    sim.pairs.builds = static_cast<std::int64_t>(builds);
-    for (size_t k = 0; k < owner.size(); ++k) {
-        const Index i = index(owner[k]), j = index(partner[k]);
+    std::vector<std::int64_t> owner, partner;
+    std::vector<double> spring;
+    std::vector<std::uint8_t> sliding;
+    double builds = 0;
+};
+
+StoredPairs read_pairs(const h5::File& f, const std::string& path, Index n) {
+    StoredPairs s;
+    read_matrix(f, path, "/pairs/x_at_build", n, s.x_at_build);
+    s.owner = h5::read_int64(f, "/pairs/owner");
+    s.partner = h5::read_int64(f, "/pairs/partner");
+    s.spring = h5::read_double(f, "/pairs/shear_spring");
+    s.sliding = h5::read_uint8(f, "/pairs/sliding");
+    need(path, s.partner.size(), s.owner.size(), "/pairs/partner");
+    need(path, s.spring.size(), 3 * s.owner.size(), "/pairs/shear_spring");
+    need(path, s.sliding.size(), s.owner.size(), "/pairs/sliding");
+    s.builds = scalar(f, "/pairs/builds");
+    return s;
+}
+
+// The pair list rebuilt from the positions of its last build, then its history restored.
+void restore_pairs(const StoredPairs& s, const std::string& path, const ParticleIndex& index,
+                   Simulation& sim) {
+    sim.prepare(&s.x_at_build);
+    sim.pairs.builds = static_cast<std::int64_t>(s.builds);
+    for (size_t k = 0; k < s.owner.size(); ++k) {
+        const Index i = index(s.owner[k]), j = index(s.partner[k]);
         const auto b = sim.pairs.partner.begin() + sim.pairs.owner_begin(i);
         const auto e = sim.pairs.partner.begin() + sim.pairs.owner_end(i);
         const auto it = std::lower_bound(b, e, j);
         if (it == e || *it != j)
-            throw CorruptFileError(path + ": contact history for pair (" +
-                                   std::to_string(owner[k]) + ", " + std::to_string(partner[k]) +
-                                   ") has no pair in the restored list");
+            throw CorruptFileError(
+                path + ": contact history for pair (" + std::to_string(s.owner[k]) + ", " +
+                std::to_string(s.partner[k]) + ") has no pair in the restored list");
         ShearHistory& h = sim.pairs.history[it - sim.pairs.partner.begin()];
-        h.spring = Vec3(spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]);
-        h.sliding = sliding[k] != 0;
+        h.spring = Vec3(s.spring[3 * k], s.spring[3 * k + 1], s.spring[3 * k + 2]);
+        h.sliding = s.sliding[k] != 0;
     }
+}
+
+}  // namespace
+
+RestoredRun read_run_file(const std::string& path) {
+    std::unique_lock<std::mutex> lock(hdf5_mutex());
+    h5::File f = h5::File::open_read(path);
+    const std::int64_t version = check_header(f, path);
+
+    RestoredRun out;
+    out.format_version = version;
+    read_provenance(f, path, out);
+    Simulation& sim = out.sim;
+    read_run_control(f, sim);
+    ParticleIndex index(path);
+    read_state(f, path, sim.p, index);
+    read_forcefield(f, version, path, sim.ff);
+    read_bonds(f, path, index, sim.p.size(), sim.bonds);
+    read_boundary_sets(f, path, index, sim.sets);
+    read_series_columns(f, version, path, sim.series);
+    const StoredPairs pairs = read_pairs(f, path, sim.p.size());
+    f.close();
+    lock.unlock();  // the rest touches no file
+    restore_pairs(pairs, path, index, sim);
     return out;
 }
 
