@@ -82,3 +82,13 @@ if(GOUGE_PYTHON)
              COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/.ci/include-check --self-test)
     set_tests_properties(ci_function_length ci_include_check PROPERTIES LABELS ci TIMEOUT 60)
 endif()
+
+# The C++ slip and threshold rules on given series, for the parity test against reports/ (label
+# reports).
+add_executable(slip_probe support/slip_probe.cpp)
+target_link_libraries(slip_probe PRIVATE gouge_orchestrator gouge_warnings)
+if(GOUGE_PYTHON)
+    add_test(NAME slip_parity COMMAND ${GOUGE_PYTHON}
+             ${CMAKE_SOURCE_DIR}/tests/reports/test_slip_parity.py $<TARGET_FILE:slip_probe>)
+    set_tests_properties(slip_parity PROPERTIES LABELS reports TIMEOUT 120)
+endif()
