@@ -11,6 +11,7 @@
 #include "neighbor/pair_list.hpp"
 #include "observe/observables.hpp"
 #include "observe/series.hpp"
+#include "scene/paper_parameters.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -51,7 +52,7 @@ public:
     Series series{observable_names()};
 
     Integrator integrator = Integrator::symplectic_euler;
-    double dt = 1.5e-5;
+    double dt = paper::dt;
     double skin = 0.1;
     std::int64_t step = 0;
     std::int64_t sample_every = 100;

@@ -4,6 +4,7 @@
 // overlaps at the start (the spacing exceeds the largest diameter). Deterministic for a seed.
 
 #include "core/particles.hpp"
+#include "scene/paper_parameters.hpp"
 
 #include <cstdint>
 
@@ -12,7 +13,7 @@ namespace gouge {
 struct LatticeGasSpec {
     int nx = 10, ny = 10, nz = 5;
     double spacing = 1.12;
-    double rmin = 0.35, rmax = 0.55;
+    double rmin = paper::gouge_rmin, rmax = paper::gouge_rmax;  // the gouge's radii
     double speed = 0.5;      // each velocity component uniform in [-speed, speed]
     double spin = 0.0;       // each angular velocity component uniform in [-spin, spin]
     double origin_z = 0.56;  // centre of the first layer in Z

@@ -1,6 +1,7 @@
 #pragma once
-// The paper's constants (Ferdowsi et al. 2013, §2; SPEC §1-§4), in model units
-// (L0 = 150 um, t0 = 1 s, M0 = 1 kg; 1 MPa = 150 stress units).
+// The paper's constants (Ferdowsi et al. 2013, §2), in model units (L0 = 150 um, t0 = 1 s,
+// M0 = 1 kg; 1 MPa = 150 stress units; docs/scene.md). Each is named here once: the solver's
+// defaults (the step, the box, the generated layer's radii) are these names.
 
 namespace gouge::paper {
 

@@ -9,6 +9,7 @@
 // (X, Z): only two of its rows fit between the walls.
 
 #include "core/particles.hpp"
+#include "scene/paper_parameters.hpp"
 
 #include <cstdint>
 #include <string>
@@ -17,13 +18,13 @@
 namespace gouge {
 
 struct ShearedLayerSpec {
-    double lx = 70.0;
+    double lx = paper::lx;
     double lz = 5.464101615137754;  // 2 + 2 sqrt(3): three HCP rows between the walls
     int hcp_sheets = 3;
     double roughness_thickness = 1.7;
-    double roughness_rmin = 0.3, roughness_rmax = 1.0;
+    double roughness_rmin = paper::roughness_rmin, roughness_rmax = paper::roughness_rmax;
     double gouge_thickness = 10.0;  // between the two roughness layers, before consolidation
-    double gouge_rmin = 0.35, gouge_rmax = 0.55;
+    double gouge_rmin = paper::gouge_rmin, gouge_rmax = paper::gouge_rmax;
     double bond_tolerance = 1e-6;  // bonds join block neighbours closer than (1 + tol)(ri + rj)
     int max_failures = 3000;
     std::uint64_t seed = 1;

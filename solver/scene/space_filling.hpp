@@ -6,6 +6,7 @@
 // Deterministic for a seed.
 
 #include "core/types.hpp"
+#include "scene/paper_parameters.hpp"
 
 #include <cstdint>
 #include <random>
@@ -20,10 +21,10 @@ struct SphereSet {
 };
 
 struct InsertionRegion {
-    double lx = 70.0;           // periodic length in X
-    double lz = 5.46;           // Z walls at 0 and lz
+    double lx = paper::lx;      // periodic length in X
+    double lz = paper::lz;      // Z walls at 0 and lz
     double y_lo = 0, y_hi = 1;  // every inserted sphere lies within [y_lo, y_hi] (surface)
-    double rmin = 0.35, rmax = 0.55;
+    double rmin = paper::gouge_rmin, rmax = paper::gouge_rmax;
 };
 
 struct InsertionOptions {
