@@ -8,7 +8,6 @@ Run: /usr/bin/python3 tests/reports/test_slip_parity.py [PATH/TO/slip_probe]
      (default build/tests/slip_probe; under a few seconds). Exits non-zero on failure.
 """
 import json
-import math
 import os
 import subprocess
 import sys
@@ -19,6 +18,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "reports"))
+import make_report  # noqa: E402
 import regime  # noqa: E402
 
 PROBE = os.path.join(ROOT, "build", "tests", "slip_probe")
@@ -40,16 +40,6 @@ def python_slips(t, mu):
     return [(s["t_start"], s["t_end"], s["drop"]) for s in r["slips"]]
 
 
-def sawtooth(dt, period=1.3, rise=0.03, t_end=6.0, fall_time=0.0, loading=0.4):
-    """Stick-slip mu: loading by `rise` over `period`, then back down over fall_time."""
-    t = np.arange(0.0, t_end, dt)
-    phase = t % period
-    load = period - fall_time
-    mu = np.where(phase < load, loading + rise * phase / load,
-                  loading + rise * (1.0 - (phase - load) / max(fall_time, dt)))
-    return t, mu
-
-
 def steps(dt, drops, t_end=4.0, loading=0.5, back_after=0.2):
     """A flat mu that falls by each (time, size) of `drops` at once and is back `back_after`
     later: flat peaks and flat bottoms, where the peak is the first sample of the window."""
@@ -60,13 +50,20 @@ def steps(dt, drops, t_end=4.0, loading=0.5, back_after=0.2):
     return t, mu
 
 
-def ramps(dt, drops, t_end=4.0, loading=0.5, rate=0.01):
-    """mu rising by `rate` per t0 that falls by each (time, size) of `drops` at once."""
+def ramps(dt, drops, t_end=4.0, loading=0.5, rate=0.01, fall_time=0.0):
+    """mu rising by `rate` per t0 that falls by each (time, size) of `drops`, at once or evenly
+    over fall_time."""
     t = np.arange(0.0, t_end, dt)
     mu = loading + rate * t
     for at, size in drops:
-        mu[t >= at] -= size
+        mu -= size * (np.clip((t - at) / fall_time, 0.0, 1.0) if fall_time > 0 else t >= at)
     return t, mu
+
+
+def stick_slip(dt, fall_time=0.0):
+    """Loading back to where it was by each drop of 0.03, every 1.3 t0."""
+    return ramps(dt, [(1.3 * k, 0.03) for k in range(1, 5)], t_end=6.0, rate=0.03 / 1.3,
+                 fall_time=fall_time)
 
 
 def edge_cases(dt):
@@ -80,7 +77,7 @@ def edge_cases(dt):
         dt, [(0.5, 0.02), (0.58, 0.02), (1.5, 0.02), (1.6, 0.02), (2.5, 0.02), (2.65, 0.02)])
     out["flat-topped drops 0.08 and 0.15 t0 apart"] = steps(
         dt, [(0.5, 0.02), (0.58, 0.03), (1.5, 0.02), (1.65, 0.03)], back_after=0.04)
-    t, mu = sawtooth(dt)
+    t, mu = stick_slip(dt)
     out["clean drops with noise of 0.006"] = (t, mu + rng.uniform(-0.003, 0.003, len(t)))
     t = np.arange(0.0, 3.0, dt)
     out["noise of 0.012 only"] = (t, 0.5 + rng.uniform(-0.006, 0.006, len(t)))
@@ -94,18 +91,27 @@ def edge_cases(dt):
     return out
 
 
+# The edge cases that differ sampled every 0.003 t0: their slip starts at the first sample of
+# the window (a flat peak), or their fall ends just at its edge.
+DIFFERENT_AT_0_003 = ("drop of 0.01, and just over and under it",
+                      "flat-topped drops 0.08 and 0.15 t0 apart", "noise of 0.012 only",
+                      "a drop in the last sample", "a fall of 0.02 over 0.04 t0")
+
+
 def series():
     """{name: (t, mu)}: the cases both definitions must read alike. The sample spacings hold
     0.05 t0 a whole number of times, or just over (0.0015 t0: 33.3 samples), where the two
-    definitions' windows are the same samples (KNOWN_DIFFERENT is where they are not)."""
+    definitions' windows are the same samples, and those at 0.003 t0 where it makes no difference
+    (KNOWN_DIFFERENT is where it does)."""
     out = {}
     for dt in (0.0015, 0.0025, 0.003, 0.01, 0.02, 0.025):
-        out[f"clean drops, dt {dt}"] = sawtooth(dt)
-    out["slow fall: 0.03 over 0.5 t0"] = sawtooth(0.0025, fall_time=0.5)
-    out["fall over two samples"] = sawtooth(0.0025, fall_time=0.005)
-    for dt in (0.0025, 0.0015):
+        out[f"clean drops, dt {dt}"] = stick_slip(dt)
+    out["slow fall: 0.03 over 0.5 t0"] = stick_slip(0.0025, fall_time=0.5)
+    out["fall over two samples"] = stick_slip(0.0025, fall_time=0.005)
+    for dt in (0.0025, 0.0015, 0.003):
         for name, case in edge_cases(dt).items():
-            out[f"{name}, dt {dt}"] = case
+            if dt != 0.003 or name not in DIFFERENT_AT_0_003:
+                out[f"{name}, dt {dt}"] = case
     out["two samples"] = (np.array([0.0, 0.0025]), np.array([0.5, 0.4]))
     out["one sample"] = (np.array([0.0]), np.array([0.5]))
     return out
@@ -117,9 +123,8 @@ def known_different():
     round(0.05 / median spacing) samples: one sample more when 0.05 t0 is just under a whole
     number of samples (0.003 t0, the reference runs' spacing: 17 samples = 0.051 t0 against the
     C++'s 16 = 0.048 t0), and far more or fewer in a series sampled unevenly (dense windows)."""
-    out = {}
-    for name, case in edge_cases(0.003).items():
-        out[f"{name}, dt 0.003"] = case
+    out = {f"{name}, dt 0.003": case for name, case in edge_cases(0.003).items()
+           if name in DIFFERENT_AT_0_003}
     # Every step (1.5e-5 t0) densely sampled over [1, 1.2], 0.0015 t0 elsewhere: the median
     # spacing is the dense one, so the Python window is 3333 samples, 5 t0 where sampling is
     # sparse, and a fall of 0.03 over 0.5 t0 there is a slip for Python only.
@@ -147,13 +152,12 @@ class SlipParity(unittest.TestCase):
         self.assertEqual(counts["a drop in the last sample, dt 0.0025"], 1)
         self.assertEqual(counts["one sample"], 0)
 
-    @unittest.expectedFailure
-    def test_series_sampled_unlike_the_window_give_the_same_slips_in_both(self):
-        # The two definitions differ here (reported; neither is changed by this test). Once they
-        # agree this test passes, unittest counts that an unexpected success, and the cases
-        # belong in series() instead.
+    def test_the_known_differences_are_still_there(self):
+        # Reported, and neither definition changed here: a series that both come to read alike
+        # fails this test, and then belongs in series() above.
         for name, (t, mu) in KNOWN_DIFFERENT.items():
-            self.assertEqual(cpp_slips(t, mu), python_slips(t, mu), name)
+            with self.subTest(name):
+                self.assertNotEqual(cpp_slips(t, mu), python_slips(t, mu))
 
 
 def rows_of(events):
@@ -163,7 +167,6 @@ def rows_of(events):
 
 
 def python_thresholds(events):
-    import make_report
     pressures = sorted({e["pressure_mpa"] for e in events})
     out = []
     for p, res in make_report.weakening_thresholds(events, pressures).items():
@@ -228,5 +231,4 @@ class ThresholdParity(unittest.TestCase):
 if __name__ == "__main__":
     if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
         PROBE = sys.argv.pop(1)
-    sys.path.insert(0, os.path.join(ROOT, "reports"))
     unittest.main(verbosity=1)
