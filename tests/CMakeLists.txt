@@ -93,3 +93,22 @@ if(GOUGE_PYTHON AND NOT GOUGE_SANITIZE)
                          TIMEOUT 300 FIXTURES_REQUIRED installed_smoke
                          ENVIRONMENT GOUGE_CAMPAIGN=$<TARGET_FILE:campaign>)
 endif()
+
+# The CI's source checks, each made to fail on its own fixture (label ci).
+if(GOUGE_PYTHON)
+    add_test(NAME ci_function_length
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/.ci/function-length --self-test)
+    add_test(NAME ci_include_check
+             COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/.ci/include-check --self-test)
+    set_tests_properties(ci_function_length ci_include_check PROPERTIES LABELS ci TIMEOUT 60)
+endif()
+
+# The C++ slip and threshold rules on given series, for the parity test against reports/ (label
+# reports).
+add_executable(slip_probe support/slip_probe.cpp)
+target_link_libraries(slip_probe PRIVATE gouge_orchestrator gouge_warnings)
+if(GOUGE_PYTHON)
+    add_test(NAME slip_parity COMMAND ${GOUGE_PYTHON}
+             ${CMAKE_SOURCE_DIR}/tests/reports/test_slip_parity.py $<TARGET_FILE:slip_probe>)
+    set_tests_properties(slip_parity PROPERTIES LABELS reports TIMEOUT 120)
+endif()
