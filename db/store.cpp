@@ -258,6 +258,11 @@ void Store::set_checkpoint(const std::string& id, const std::string& checkpoint)
     s.bind(2, id).run();
 }
 
+void Store::set_t_prime(const std::string& id, double t_prime) {
+    Statement s(c_, "UPDATE runs SET t_prime = ? WHERE id = ?");
+    s.bind_all({t_prime, id}).run();
+}
+
 void Store::set_fork_point(const ForkPoint& f) {
     Statement s(c_, "INSERT OR REPLACE INTO fork_points (reference_id, vibration_index, t_prime, "
                     "fork_time, checkpoint, mu, shear_stress) VALUES (?, ?, ?, ?, ?, ?, ?)");

@@ -96,6 +96,8 @@ public:
 
     // The checkpoint a pending run resumes from; empty: none (it starts from its input).
     void set_checkpoint(const std::string& id, const std::string& checkpoint);
+    // The vibration time of a perturbed run, once its pressure's times are known.
+    void set_t_prime(const std::string& id, double t_prime);
 
     void set_fork_point(const ForkPoint& f);
     std::optional<ForkPoint> fork_point(const std::string& reference_id, int index);

@@ -13,7 +13,14 @@ add_library(gouge_orchestrator STATIC
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp
+    farm/jobs.cpp
+    farm/study.cpp
+    farm/run_stages.cpp
+    farm/vibration_times.cpp
+    farm/fork_points.cpp
+    farm/perturbed_stage.cpp
     farm/scheduler.cpp
+    farm/tally.cpp
     farm/verify.cpp
 )
 target_include_directories(gouge_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})

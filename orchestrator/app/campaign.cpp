@@ -82,7 +82,8 @@ struct MachineOptions {
     double skin = 0;  // > 0: the pair list's skin of every stage (campaign::Spec::skin)
 };
 
-int do_run(const std::string& file, std::string workdir, MachineOptions m, int rank, int ranks) {
+int run_or_resume(const std::string& file, std::string workdir, MachineOptions m, int rank,
+                  int ranks) {
     campaign::Spec spec = campaign::read_spec(file);
     spec.skin = m.skin;
     int& jobs = m.jobs;
@@ -130,7 +131,7 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
     }
     std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f->describe()
               << ")\n";
-    const farm::Outcome o = farm::run_campaign(spec, layout, store, *f, std::cerr);
+    const farm::CampaignTotals o = farm::run_campaign(spec, layout, store, *f, std::cerr);
     f->shutdown();
     if (stop_requested()) {
         std::cerr << "[info] stopped by " << stop_signal_name() << ": " << o.done
@@ -138,16 +139,16 @@ int do_run(const std::string& file, std::string workdir, MachineOptions m, int r
                   << layout.dir << "` continues (a reference from its latest checkpoint)\n";
         return stop_exit_code();
     }
-    std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.blocked
+    std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.not_run
               << " not run\n";
-    if (o.failed > 0 || o.blocked > 0)
+    if (o.failed > 0 || o.not_run > 0)
         std::cerr << "[info] once the cause is fixed, `campaign resume " << layout.dir
                   << "` retries the failed runs and continues\n";
     if (o.particle_steps > 0)
         std::cerr << "[info] cost: " << o.particle_steps << " particle-steps; the naive campaign "
                   << "(every perturbed run sheared from the start) needs " << o.naive_particle_steps
                   << ": " << o.naive_particle_steps / o.particle_steps << "x more\n";
-    return o.failed > 0 || o.blocked > 0 ? 1 : 0;
+    return o.failed > 0 || o.not_run > 0 ? 1 : 0;
 }
 
 // "1 h 52 min", "14 min", "40 s".
@@ -274,6 +275,88 @@ int do_compare(const std::string& a, const std::string& b, const std::vector<std
     return 0;
 }
 
+// Everything the command line sets, and the subcommands it chose.
+struct CommandLine {
+    std::string file, dir, format = "table", what = "friction-drops", sql, dir_b;
+    MachineOptions machine;
+    double pressure = NAN;
+    std::vector<std::string> seeds;
+    ReportRequest report_request;
+    CLI::App *run = nullptr, *resume = nullptr, *status = nullptr, *query = nullptr,
+             *compare = nullptr, *report = nullptr;
+};
+
+void add_run_commands(CLI::App& app, CommandLine& cl) {
+    cl.run = app.add_subcommand("run", "run (or resume) the campaign of FILE");
+    cl.run->add_option("file", cl.file, "campaign JSON")->required();
+    cl.run->add_option("--workdir", cl.dir, "campaign folder (default runs/<name>)");
+    cl.resume = app.add_subcommand("resume", "continue the campaign in DIR");
+    cl.resume->add_option("dir", cl.dir, "campaign folder")->required();
+    for (CLI::App* c : {cl.run, cl.resume}) {
+        c->add_option("--jobs", cl.machine.jobs,
+                      "runs at once on this machine (default: cores / threads per run)")
+            ->check(CLI::PositiveNumber);
+        c->add_option("--threads-per-run", cl.machine.threads,
+                      "OpenMP threads per run (default cores / jobs)")
+            ->check(CLI::PositiveNumber);
+        add_skin_option(c, cl.machine.skin, "of every stage instead of the scene's");
+    }
+}
+
+void add_reading_commands(CLI::App& app, CommandLine& cl) {
+    cl.status = app.add_subcommand("status", "progress of the campaign in DIR");
+    cl.status->add_option("dir", cl.dir, "campaign folder")->required();
+    cl.query = app.add_subcommand("query", "tables from the results database");
+    cl.query->add_option("dir", cl.dir, "campaign folder")->required();
+    cl.query->add_option("table", cl.what,
+                         "friction-drops (default), energies, thresholds, clock-advance, runs");
+    cl.query->add_option("--pressure", cl.pressure, "only this confining pressure (MPa)");
+    cl.query->add_option("--format", cl.format, "table, csv or json")
+        ->check(CLI::IsMember({"table", "csv", "json"}));
+    cl.query->add_option("--sql", cl.sql, "a read-only SQL query of your own");
+    cl.compare = app.add_subcommand(
+        "compare", "two campaigns of one study: per pressure and amplitude, the median over the "
+                   "vibration times of every measure and its slope against the shear stress");
+    cl.compare->add_option("dir_a", cl.dir, "campaign folder A (the reference model)")->required();
+    cl.compare->add_option("dir_b", cl.dir_b, "campaign folder B")->required();
+    cl.compare->add_option("--seeds", cl.seeds,
+                           "folders of A's study with other seeds: the spread of each median");
+    cl.compare->add_option("--format", cl.format, "table, csv or json")
+        ->check(CLI::IsMember({"table", "csv", "json"}));
+    cl.report = app.add_subcommand(
+        "report", "draw the paper's figures of DIR into DIR/report; given several folders of one "
+                  "study (the full model first) and --seeds, the fidelity chart: each model's "
+                  "error in the drop table against its cost");
+    cl.report->add_option("dirs", cl.report_request.folders, "campaign folder(s)")->required();
+    cl.report->add_option("--seeds", cl.report_request.seeds,
+                          "the full model's study with other seeds (at least two; fidelity chart)");
+    cl.report->add_option("--out", cl.report_request.out,
+                          "output folder (default DIR/report, or FULL/report/fidelity)");
+}
+
+// The chosen subcommand's exit code (MPI worker ranks only run and resume).
+int run_command_line(const CommandLine& cl, int rank, int ranks) {
+    if (*cl.run) return run_or_resume(cl.file, cl.dir, cl.machine, rank, ranks);
+    if (*cl.resume) {
+        const std::string& dir = cl.dir;
+        if (!fs::is_directory(dir)) throw ConfigError(dir + ": no such campaign folder");
+        if (!fs::exists(dir + "/campaign.json"))
+            throw ConfigError(dir + ": no campaign.json, so nothing to resume (a folder " +
+                              "whose setup failed: `campaign run FILE --workdir " + dir +
+                              "` sets it up again)");
+        return run_or_resume(dir + "/campaign.json", dir, cl.machine, rank, ranks);
+    }
+    if (rank > 0) return 0;
+    if (*cl.status) return do_status(cl.dir);
+    if (*cl.query)
+        return do_query(cl.dir, cl.what,
+                        std::isnan(cl.pressure) ? std::nullopt : std::optional<double>(cl.pressure),
+                        cl.format, cl.sql);
+    if (*cl.report) return run_report(cl.report_request);
+    if (*cl.compare) return do_compare(cl.dir, cl.dir_b, cl.seeds, cl.format);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -287,79 +370,13 @@ int main(int argc, char** argv) {
     install_stop_handlers();  // SIGINT / SIGTERM: the runs in flight stop between steps
     CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
     app.require_subcommand(1);
-    std::string file, dir, format = "table", what = "friction-drops", sql;
-    MachineOptions machine;
-    double pressure = NAN;
-    auto* run = app.add_subcommand("run", "run (or resume) the campaign of FILE");
-    run->add_option("file", file, "campaign JSON")->required();
-    run->add_option("--workdir", dir, "campaign folder (default runs/<name>)");
-    auto* resume = app.add_subcommand("resume", "continue the campaign in DIR");
-    resume->add_option("dir", dir, "campaign folder")->required();
-    for (CLI::App* c : {run, resume}) {
-        c->add_option("--jobs", machine.jobs,
-                      "runs at once on this machine (default: cores / threads per run)")
-            ->check(CLI::PositiveNumber);
-        c->add_option("--threads-per-run", machine.threads,
-                      "OpenMP threads per run (default cores / jobs)")
-            ->check(CLI::PositiveNumber);
-        add_skin_option(c, machine.skin, "of every stage instead of the scene's");
-    }
-    auto* status = app.add_subcommand("status", "progress of the campaign in DIR");
-    status->add_option("dir", dir, "campaign folder")->required();
-    auto* query = app.add_subcommand("query", "tables from the results database");
-    query->add_option("dir", dir, "campaign folder")->required();
-    query->add_option("table", what,
-                      "friction-drops (default), energies, thresholds, clock-advance, runs");
-    query->add_option("--pressure", pressure, "only this confining pressure (MPa)");
-    query->add_option("--format", format, "table, csv or json")
-        ->check(CLI::IsMember({"table", "csv", "json"}));
-    query->add_option("--sql", sql, "a read-only SQL query of your own");
-    std::string dir_b;
-    std::vector<std::string> seeds;
-    auto* compare = app.add_subcommand(
-        "compare", "two campaigns of one study: per pressure and amplitude, the median over the "
-                   "vibration times of every measure and its slope against the shear stress");
-    compare->add_option("dir_a", dir, "campaign folder A (the reference model)")->required();
-    compare->add_option("dir_b", dir_b, "campaign folder B")->required();
-    compare->add_option("--seeds", seeds,
-                        "folders of A's study with other seeds: the spread of each median");
-    compare->add_option("--format", format, "table, csv or json")
-        ->check(CLI::IsMember({"table", "csv", "json"}));
-    ReportRequest report_request;
-    auto* report = app.add_subcommand(
-        "report", "draw the paper's figures of DIR into DIR/report; given several folders of one "
-                  "study (the full model first) and --seeds, the fidelity chart: each model's "
-                  "error in the drop table against its cost");
-    report->add_option("dirs", report_request.folders, "campaign folder(s)")->required();
-    report->add_option("--seeds", report_request.seeds,
-                       "the full model's study with other seeds (at least two; fidelity chart)");
-    report->add_option("--out", report_request.out,
-                       "output folder (default DIR/report, or FULL/report/fidelity)");
-
+    CommandLine cl;
+    add_run_commands(app, cl);
+    add_reading_commands(app, cl);
     int code = 0;
     try {
         app.parse(argc, argv);
-        if (*run)
-            code = do_run(file, dir, machine, rank, ranks);
-        else if (*resume) {
-            if (!fs::is_directory(dir)) throw ConfigError(dir + ": no such campaign folder");
-            if (!fs::exists(dir + "/campaign.json"))
-                throw ConfigError(dir + ": no campaign.json, so nothing to resume (a folder " +
-                                  "whose setup failed: `campaign run FILE --workdir " + dir +
-                                  "` sets it up again)");
-            code = do_run(dir + "/campaign.json", dir, machine, rank, ranks);
-        } else if (rank > 0)
-            code = 0;
-        else if (*status)
-            code = do_status(dir);
-        else if (*query)
-            code = do_query(dir, what,
-                            std::isnan(pressure) ? std::nullopt : std::optional<double>(pressure),
-                            format, sql);
-        else if (*report)
-            code = run_report(report_request);
-        else if (*compare)
-            code = do_compare(dir, dir_b, seeds, format);
+        code = run_command_line(cl, rank, ranks);
     } catch (const CLI::ParseError& e) {
         code = app.exit(e) == 0 ? 0 : 2;
     } catch (const ConfigError& e) {

@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 #include "core/stop.hpp"
 #include "engine/runner.hpp"
+#include "farm/jobs.hpp"
 #include "io/drive_reader.hpp"
 #include "io/run_file.hpp"
 #include "io/scene_loader.hpp"
@@ -53,98 +54,109 @@ RestoredRun restore(const campaign::Spec& spec, const std::string& path) {
 }
 
 // The reference's state at the start of shear: the consolidated state with the shear patch.
-RestoredRun shear_start(const campaign::Spec& spec, const json& job) {
-    RestoredRun r = restore(spec, job.at("start").get<std::string>());
-    apply_drive_patch(r.sim, plan::shear_patch(spec, job.at("pressure")), "shear patch");
+RestoredRun shear_start(const campaign::Spec& spec, const std::string& consolidated,
+                        double pressure_mpa) {
+    RestoredRun r = restore(spec, consolidated);
+    apply_drive_patch(r.sim, plan::shear_patch(spec, pressure_mpa), "shear patch");
     r.sim.sample_every = spec.shear.sample_every;
     return r;
 }
 
-void run_job(const campaign::Spec& spec, const json& job, const Emit& emit) {
-    const std::string kind = job.at("kind");
-    const std::string out = job.at("out");
+RunRequest request_for(const std::string& out, const char* label) {
     fs::create_directories(fs::path(out).parent_path());
     RunRequest req;
     req.out = out;
     req.progress_seconds = 0;
-    req.label = kind;
-    std::int64_t first_step = 0, total = 1;
-    if (kind == "consolidate") {
-        const json scene = plan::consolidation_scene(spec, job.at("pressure"));
-        LoadedScene loaded = load_scene(scene, spec.file, spec.scene_folder);
-        (void)check_time_step(loaded.sim, loaded.dt_safety, spec.file);  // warned by the preflight
-        apply_speed_settings(spec, loaded.sim);
-        loaded.sim.prepare();
-        req.steps = loaded.steps;
-        req.settle = loaded.settle;
-        const Provenance prov = current_provenance(loaded.scene, job.at("run"));
-        const RunSummary s = execute_run(loaded.sim, loaded.scene, prov, req);
-        emit(result_of(job, loaded.sim, s, prov));
-        return;
-    }
-    if (kind == "reference") {
-        const std::string resume = job.value("resume", "");
-        RestoredRun r = resume.empty() ? shear_start(spec, job) : restore(spec, resume);
-        first_step = r.sim.step;
-        req.steps = steps_until(r.sim, job.at("until"));
-        total = std::max<std::int64_t>(1, req.steps);
-        req.checkpoint_every = spec.shear.checkpoint_every;
-        for (const json& t : job.value("checkpoint_at", json::array()))
-            req.checkpoint_at.push_back(t.get<double>());
-        req.checkpoint_prefix = job.at("checkpoint_prefix");
-        // Steps and wall seconds of this attempt so far: `campaign status` takes its rate from
-        // the runs in flight (the rate of what runs now, not of the stages done before).
-        const auto started = std::chrono::steady_clock::now();
-        req.on_checkpoint = [&](const std::string& path, std::int64_t step) {
-            const std::chrono::duration<double> elapsed =
-                std::chrono::steady_clock::now() - started;
-            emit({{"event", "progress"},
-                  {"job", job},
-                  {"checkpoint", path},
-                  {"progress", static_cast<double>(step - first_step) / total},
-                  {"steps", step - first_step},
-                  {"seconds", elapsed.count()},
-                  {"particles", r.sim.p.size()}});
-        };
-        const Provenance prov = current_provenance(r.scene, job.at("run"));
-        const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-        emit(result_of(job, r.sim, s, prov));
-        return;
-    }
-    if (kind == "fork") {
-        // Start from the latest reference checkpoint at or before the fork time (or from the
-        // start of shear), and advance to the fork time: bit for bit the reference's state there.
-        const double fork_time = job.at("fork_time");
-        std::string best;
-        double best_time = -1;
-        for (const json& c : job.value("checkpoints", json::array())) {
-            const std::string path = c.at("path");
-            const double t = c.at("time");
-            if (t <= fork_time + 1e-12 && t > best_time && fs::exists(path))
-                best = path, best_time = t;
-        }
-        RestoredRun r = best.empty() ? shear_start(spec, job) : restore(spec, best);
-        req.steps = steps_until(r.sim, fork_time);
-        const Provenance prov = current_provenance(r.scene, job.at("reference"));
-        const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-        emit(result_of(job, r.sim, s, prov));
-        return;
-    }
-    if (kind == "perturbed") {
-        RestoredRun r = restore(spec, job.at("start").get<std::string>());
-        const double t_prime = job.at("t_prime");
-        const json patch =
-            plan::vibration_patch(spec, job.at("amplitude"), t_prime, job.value("twin", 0));
-        apply_drive_patch(r.sim, patch, "vibration patch");
-        r.scene["drive_patches"].push_back({{"time", r.sim.time()}, {"patch", patch}});
-        // A clock-advance run goes on to the scheduler's `until` (past the reference's next slip).
-        req.steps = steps_until(r.sim, job.value("until", plan::run_end(spec, t_prime)));
-        const Provenance prov = current_provenance(r.scene, job.at("run"));
-        const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-        emit(result_of(job, r.sim, s, prov));
-        return;
-    }
-    throw ConfigError("unknown job kind '" + kind + "'");
+    req.label = label;
+    return req;
+}
+
+void run(const campaign::Spec& spec, const ConsolidateJob& job, const json& event,
+         const Emit& emit) {
+    RunRequest req = request_for(job.out, "consolidate");
+    const json scene = plan::consolidation_scene(spec, job.pressure_mpa);
+    LoadedScene loaded = load_scene(scene, spec.file, spec.scene_folder);
+    (void)check_time_step(loaded.sim, loaded.dt_safety, spec.file);  // warned by the preflight
+    apply_speed_settings(spec, loaded.sim);
+    loaded.sim.prepare();
+    req.steps = loaded.steps;
+    req.settle = loaded.settle;
+    const Provenance prov = current_provenance(loaded.scene, job.run);
+    const RunSummary s = execute_run(loaded.sim, loaded.scene, prov, req);
+    emit(result_of(event, loaded.sim, s, prov));
+}
+
+void run(const campaign::Spec& spec, const ReferenceJob& job, const json& event, const Emit& emit) {
+    RunRequest req = request_for(job.out, "reference");
+    RestoredRun r = job.resume.empty() ? shear_start(spec, job.start, job.pressure_mpa)
+                                       : restore(spec, job.resume);
+    const std::int64_t first_step = r.sim.step;
+    req.steps = steps_until(r.sim, job.until);
+    const std::int64_t total = std::max<std::int64_t>(1, req.steps);
+    req.checkpoint_every = spec.shear.checkpoint_every;
+    req.checkpoint_at = job.checkpoint_at;
+    req.checkpoint_prefix = job.checkpoint_prefix;
+    // Steps and wall seconds of this attempt so far: `campaign status` takes its rate from
+    // the runs in flight (the rate of what runs now, not of the stages done before).
+    const auto started = std::chrono::steady_clock::now();
+    req.on_checkpoint = [&](const std::string& path, std::int64_t step) {
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - started;
+        emit({{"event", "progress"},
+              {"job", event},
+              {"checkpoint", path},
+              {"progress", static_cast<double>(step - first_step) / total},
+              {"steps", step - first_step},
+              {"seconds", elapsed.count()},
+              {"particles", r.sim.p.size()}});
+    };
+    const Provenance prov = current_provenance(r.scene, job.run);
+    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
+    emit(result_of(event, r.sim, s, prov));
+}
+
+// Starts from the latest reference checkpoint at or before the fork time (or from the start of
+// shear), and advances to the fork time: bit for bit the reference's state there.
+void run(const campaign::Spec& spec, const ForkPointJob& job, const json& event, const Emit& emit) {
+    RunRequest req = request_for(job.out, "fork");
+    std::string best;
+    double best_time = -1;
+    for (const ReferenceCheckpoint& c : job.checkpoints)
+        if (c.time <= job.fork_time + 1e-12 && c.time > best_time && fs::exists(c.path))
+            best = c.path, best_time = c.time;
+    RestoredRun r =
+        best.empty() ? shear_start(spec, job.start, job.pressure_mpa) : restore(spec, best);
+    req.steps = steps_until(r.sim, job.fork_time);
+    const Provenance prov = current_provenance(r.scene, job.reference);
+    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
+    emit(result_of(event, r.sim, s, prov));
+}
+
+// A perturbed run ends at the window's end plus the extension; a clock-advance run goes on to
+// the scheduler's `until` (past the reference's next slip).
+void run_perturbed(const campaign::Spec& spec, const PerturbedJob& job, std::optional<double> until,
+                   const json& event, const Emit& emit) {
+    RunRequest req = request_for(job.out, "perturbed");
+    RestoredRun r = restore(spec, job.start);
+    const json patch = plan::vibration_patch(spec, job.amplitude, job.t_prime, job.twin);
+    apply_drive_patch(r.sim, patch, "vibration patch");
+    r.scene["drive_patches"].push_back({{"time", r.sim.time()}, {"patch", patch}});
+    req.steps = steps_until(r.sim, until.value_or(plan::run_end(spec, job.t_prime)));
+    const Provenance prov = current_provenance(r.scene, job.run);
+    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
+    emit(result_of(event, r.sim, s, prov));
+}
+
+void run(const campaign::Spec& spec, const PerturbedJob& job, const json& event, const Emit& emit) {
+    run_perturbed(spec, job, std::nullopt, event, emit);
+}
+
+void run(const campaign::Spec& spec, const ClockAdvanceJob& job, const json& event,
+         const Emit& emit) {
+    run_perturbed(spec, job.perturbed, job.until, event, emit);
+}
+
+void run_job(const campaign::Spec& spec, const json& event, const Emit& emit) {
+    std::visit([&](const auto& job) { run(spec, job, event, emit); }, job_from_json(event));
 }
 
 }  // namespace

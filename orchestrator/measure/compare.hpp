@@ -1,5 +1,5 @@
 #pragma once
-// Two campaigns of one study side by side (`campaign compare`; issue 15). Each campaign picks its
+// Two campaigns of one study side by side (`campaign compare`). Each campaign picks its
 // own vibration times, so rows are not matched one to one: per (pressure, amplitude) each measure
 // is summarised by its median over the vibration times and by its least-squares slope against the
 // reference's shear-stress level at those times, and the summaries are compared. Folders of the

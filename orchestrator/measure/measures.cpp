@@ -10,8 +10,35 @@
 
 namespace gouge::measure {
 
-db::Measures compare(const Series& pert, const Series& ref, double wb, double we, double sigma_n,
-                     double xe, double period) {
+namespace {
+
+// The paired samples over W and the extension: mu_ref - mu_pert, and R_s,pert - R_s,ref where
+// both are finite; and the terms of E summed over the extension.
+struct PairedSamples {
+    const std::vector<double>&t_all, &dmu, &t_rs, &drs;
+    double energy_after;
+};
+
+// The measures of weakening (measure/weakening.hpp) from the paired samples.
+void measure_weakening(db::Measures& m, const PairedSamples& p, double wb, double we,
+                       double period) {
+    // The run ends at the step nearest xe: the extension is measured up to its last sample.
+    m.extension_end = p.t_all.back();
+    m.friction_drop_cycle = max_moving_mean(p.t_all, p.dmu, cycle_periods * period, wb, we);
+    if (m.extension_end > we + 1e-12) {
+        m.friction_deficit = interval_mean(p.t_all, p.dmu, we, m.extension_end);
+        if (!p.t_rs.empty())
+            m.rs_excess_end =
+                interval_mean(p.t_rs, p.drs, we, std::min(m.extension_end, p.t_rs.back()));
+        m.energy_release_after = p.energy_after;
+    }
+    if (!p.drs.empty()) m.rs_excess_peak = *std::max_element(p.drs.begin(), p.drs.end());
+}
+
+}  // namespace
+
+db::Measures against_control(const Series& pert, const Series& ref, double wb, double we,
+                             double sigma_n, double xe, double period) {
     const auto& tp = pert.column("time");
     const auto& sp = pert.column("step");
     const auto& sr = ref.column("step");
@@ -81,16 +108,7 @@ db::Measures compare(const Series& pert, const Series& ref, double wb, double we
     m.friction_drop_start -= mu_min;
     m.stress_drop = m.friction_drop * sigma_n;
 
-    // The run ends at the step nearest xe: the extension is measured up to its last sample.
-    m.extension_end = t_all.back();
-    m.friction_drop_cycle = max_moving_mean(t_all, dmu, cycle_periods * period, wb, we);
-    if (m.extension_end > we + 1e-12) {
-        m.friction_deficit = interval_mean(t_all, dmu, we, m.extension_end);
-        if (!t_rs.empty())
-            m.rs_excess_end = interval_mean(t_rs, drs, we, std::min(m.extension_end, t_rs.back()));
-        m.energy_release_after = energy_after;
-    }
-    if (!drs.empty()) m.rs_excess_peak = *std::max_element(drs.begin(), drs.end());
+    measure_weakening(m, {t_all, dmu, t_rs, drs, energy_after}, wb, we, period);
     return m;
 }
 

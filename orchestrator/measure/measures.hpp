@@ -1,5 +1,5 @@
 #pragma once
-// Event measures of SPEC §6: a perturbed run against its time-aligned reference over the
+// The event measures (db/README.md): a perturbed run against its time-aligned reference over the
 // vibration window W. Both series start from the same checkpoint and are sampled at every step
 // inside W, so their samples are paired by step number.
 //
@@ -25,7 +25,8 @@
 
 namespace gouge::measure {
 
-db::Measures compare(const Series& pert, const Series& ref, double window_begin, double window_end,
-                     double sigma_n, double extension_end, double period);
+db::Measures against_control(const Series& pert, const Series& ref, double window_begin,
+                             double window_end, double sigma_n, double extension_end,
+                             double period);
 
 }  // namespace gouge::measure

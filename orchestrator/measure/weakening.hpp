@@ -1,5 +1,5 @@
 #pragma once
-// The measures of weakening (issue 14), as pure functions of sampled series, and the threshold
+// The measures of weakening (db/README.md), as pure functions of sampled series, and the threshold
 // rule. A perturbed run and its control are paired step for step; d(t) is a difference of the
 // two (μ_ref − μ_pert, R_s,pert − R_s,ref), treated as piecewise linear between samples.
 //

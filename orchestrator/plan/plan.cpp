@@ -1,6 +1,7 @@
 #include "plan/plan.hpp"
 
 #include "io/run_file.hpp"
+#include "scene/paper_parameters.hpp"
 
 #include <filesystem>
 
@@ -14,6 +15,14 @@ std::string Layout::relative(const std::string& path) const {
 }
 std::string Layout::absolute(const std::string& rel) const {
     return rel.empty() ? rel : (fs::path(dir) / rel).string();
+}
+
+double time_step(const campaign::Spec& spec) {
+    return spec.scene.value("run", json::object()).value("dt", paper::dt);
+}
+
+double model_stress(double pressure_mpa) {
+    return pressure_mpa * paper::mpa;
 }
 
 std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
@@ -84,7 +93,7 @@ std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
 
 json consolidation_scene(const campaign::Spec& spec, double p) {
     json scene = spec.scene;
-    const double sigma = p * 150.0;  // 1 MPa = 150 model stress units
+    const double sigma = model_stress(p);
     for (json& b : scene["boundary_sets"]) {
         const std::string name = b.value("name", "");
         if (name != "substrate_outer" && name != "driver_outer") continue;
@@ -99,7 +108,7 @@ json consolidation_scene(const campaign::Spec& spec, double p) {
     scene["damping"] = spec.consolidation.damping;
     if (!spec.consolidation.materials.is_null()) scene["materials"] = spec.consolidation.materials;
     json& run = scene["run"];
-    const double dt = run.value("dt", 1.5e-5);
+    const double dt = time_step(spec);
     run.erase("until");
     run["steps"] = static_cast<std::int64_t>(spec.consolidation.max_time / dt);
     run["settle"] = {{"stress", sigma},
@@ -124,7 +133,7 @@ json shear_patch(const campaign::Spec& spec, double p) {
            {"x", {{"velocity", spec.shear.velocity}, {"ramp_time", spec.shear.ramp_time}}},
            {"y",
             {{"servo",
-              {{"stress", p * 150.0},
+              {{"stress", model_stress(p)},
                {"push", "-"},
                {"gain", spec.shear.servo_gain},
                {"max_speed", spec.shear.max_speed}}}}}}}}};
@@ -180,7 +189,7 @@ std::map<double, std::filesystem::path> reference_checkpoints(const campaign::Sp
                                                               const std::string& reference) {
     namespace fs = std::filesystem;
     std::map<double, fs::path> out;
-    const double dt = spec.scene.value("run", nlohmann::json::object()).value("dt", 1.5e-5);
+    const double dt = time_step(spec);
     if (!fs::exists(layout.run_dir(reference))) return out;
     for (const auto& e : fs::directory_iterator(layout.run_dir(reference))) {
         const std::string name = e.path().filename().string();

@@ -18,6 +18,11 @@ namespace gouge::plan {
 
 std::vector<db::RunRow> plan_runs(const campaign::Spec& spec);
 
+// The campaign's time step: its scene's run.dt, else the paper's (scene/paper_parameters.hpp).
+double time_step(const campaign::Spec& spec);
+// A confining pressure in model stress units (scene/paper_parameters.hpp: paper::mpa per MPa).
+double model_stress(double pressure_mpa);
+
 // Folder layout of a campaign.
 struct Layout {
     std::string dir;

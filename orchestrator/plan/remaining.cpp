@@ -23,7 +23,7 @@ double checkpoint_step(const std::string& path) {
 RemainingWork remaining_work(const campaign::Spec& spec, const std::vector<db::RunRow>& runs,
                              db::Store& store) {
     RemainingWork out;
-    const double dt = spec.scene.value("run", nlohmann::json::object()).value("dt", 1.5e-5);
+    const double dt = time_step(spec);
     const double perturbed_steps = (run_end(spec, 0.0) + spec.vibration.fork_lead) / dt;
     for (size_t k = 0; k < spec.pressures_mpa.size(); ++k) {
         const double p = spec.pressures_mpa[k];

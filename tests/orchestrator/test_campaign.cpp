@@ -542,6 +542,44 @@ TEST_F(Campaign, ClockAdvanceRunsAreListedAndWithoutANextSlipChangeNothing) {
     EXPECT_EQ(measures_only(drops(dir / "study")), measures_only(*baseline));
 }
 
+// Forks start while the reference still runs: with a listed time, the fork point is made once
+// the reference has written a checkpoint past it, so beside a long reference the first control
+// is done before the reference is. The tables are those of one job at a time (no early fork).
+TEST_F(Campaign, ForksOfListedTimesStartWhileTheReferenceRunsWithTheTablesOfOneJob) {
+    const fs::path dir = *root / "early_forks";
+    fs::remove_all(dir);
+    const fs::path file =
+        smoke_variant(dir, "smoke_long.json",
+                      {{"shear", {{"duration", 2.0}}}, {"vibration_times", {{"times", {0.35}}}}});
+    auto study = [&](const std::string& name, int jobs) {
+        const fs::path out = dir / name;
+        const CommandResult r =
+            run_command(bin + " run " + file.string() + " --workdir " + out.string() +
+                        " --threads-per-run 1 --jobs " + std::to_string(jobs));
+        EXPECT_EQ(r.exit_code, 0) << r.out;
+        return out;
+    };
+    const fs::path side_by_side = study("two_jobs", 2), one = study("one_job", 1);
+    const CommandResult q = run_command(
+        bin + " query " + side_by_side.string() +
+        " --sql \"SELECT kind, amplitude, twin, finished FROM runs WHERE kind = 'reference' OR "
+        "(amplitude = 0 AND twin IS NULL)\" --format json");
+    ASSERT_EQ(q.exit_code, 0) << q.out;
+    double reference = NAN, control = NAN;
+    for (const json& row : json::parse(q.out))
+        (row["kind"] == "reference" ? reference : control) = row["finished"].get<double>();
+    EXPECT_LT(control, reference) << q.out;
+    EXPECT_EQ(drops(side_by_side), drops(one));
+    for (const char* table : {"energies", "thresholds", "clock-advance"}) {
+        const std::string a =
+            run_command(bin + " query " + side_by_side.string() + " " + table + " --format csv")
+                .out;
+        EXPECT_EQ(a,
+                  run_command(bin + " query " + one.string() + " " + table + " --format csv").out)
+            << table;
+    }
+}
+
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
     const fs::path dir = *root / "reference";
     const int fd = ::open((dir / ".lock").c_str(), O_RDWR);

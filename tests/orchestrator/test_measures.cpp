@@ -65,7 +65,7 @@ Series make(const Synthetic& s) {
 }
 
 db::Measures measure_of(const Synthetic& s) {
-    return measure::compare(make(s), make(Synthetic{}), wb, we, 40 * 150.0, xe, 1.0 / f0);
+    return measure::against_control(make(s), make(Synthetic{}), wb, we, 40 * 150.0, xe, 1.0 / f0);
 }
 
 TEST(Weakening, TheReversibleResponseToTheVibrationIsNoWeakening) {

@@ -1,0 +1,51 @@
+#pragma once
+// The scheduler's stages, in the order of the stage graph (plan/plan.hpp). Each decides what of
+// its pressure is ready, builds its jobs, and records their results; the scheduler
+// (farm/scheduler.hpp) submits the jobs while the farm has free slots and routes each event to
+// the stage of its job.
+//
+//   consolidation   pending -> a job; done: the start of shear is its end time
+//   reference       once consolidated -> a job (resuming from its latest checkpoint)
+//   vibration times listed: once consolidated; picked: once the reference is done (or, with
+//                   "pick": "online", from each new checkpoint of the running reference)
+//   fork points     once the reference has written a checkpoint past t' (or is done)
+//   perturbed runs  once their fork point exists, the control first, then the others (measured
+//                   against it); a clock-advance run once the reference is done
+
+#include "farm/jobs.hpp"
+#include "farm/study.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace gouge::farm {
+
+std::vector<Job> consolidation_jobs(const Study& study, const PressureStages& ps);
+std::vector<Job> reference_jobs(const Study& study, const PressureStages& ps);
+
+// Fixes the pressure's vibration times once they can be (records t' on its perturbed rows), and
+// deletes the fork checkpoints no fork starts from once the reference is done.
+void settle_vibration_times(Study& study, PressureStages& ps);
+// Whether the reference has run past time t (done, or a checkpoint at or after t on disk).
+bool reference_reached(const Study& study, const PressureStages& ps, double t);
+
+std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps);
+// The fork point made by `job`, with the reference's mu and shear stress at t' (the sample
+// nearest t', from the first reference checkpoint that holds a sample at or after t', else from
+// the reference's run file).
+db::ForkPoint fork_point_of(const Study& study, const ForkPointJob& job);
+// Whether fork point `index` of the pressure is recorded and its file is on disk.
+bool fork_point_ready(const Study& study, const PressureStages& ps, int index);
+
+std::vector<Job> perturbed_jobs(Study& study, PressureStages& ps);
+// The measures of a finished perturbed or clock-advance run (`out`: its run file) against its
+// control (measure/measures.hpp).
+db::Measures measure_perturbed(Study& study, const PerturbedJob& job, bool clock_advance);
+
+// Deletes a finished reference's fork checkpoints (shear.fork_checkpoint_every) that no fork
+// starts from; the regular ones (checkpoint_every) and the latest stay.
+void prune_fork_checkpoints(const Study& study, const PressureStages& ps);
+
+}  // namespace gouge::farm

@@ -1,0 +1,203 @@
+// The scheduler's stages one by one (farm/stages.hpp) on the smoke campaign's plan, in a store of
+// their own, without running the solver: what each finds ready and the jobs it builds. And the
+// typed jobs: each survives its trip through JSON (how it crosses to an MPI worker).
+
+#include "campaign/spec.hpp"
+#include "core/errors.hpp"
+#include "db/store.hpp"
+#include "farm/jobs.hpp"
+#include "farm/scheduler.hpp"
+#include "farm/stages.hpp"
+#include "farm/study.hpp"
+#include "plan/plan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+using namespace gouge;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string smoke = std::string(GOUGE_SOURCE_DIR) + "/campaigns/smoke.json";
+
+// The smoke campaign planned into a fresh folder; its consolidation ends at `shear_start`.
+class Stages : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir = fs::temp_directory_path() /
+              ("gouge_stages_" + std::to_string(getpid()) + "_" + info->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        spec = campaign::read_spec(smoke);
+        layout = plan::Layout{dir.string()};
+        store = std::make_unique<db::Store>(layout.db());
+        const int id = store->ensure_campaign("smoke", smoke, "h", "{}");
+        for (const auto& row : plan::plan_runs(spec)) store->add_run(id, row);
+        study = std::make_unique<farm::Study>(spec, layout, *store, log);
+    }
+    void TearDown() override {
+        study.reset();
+        store.reset();
+        fs::remove_all(dir);
+    }
+    farm::PressureStages& pressure() { return study->pressures.at(0); }
+    void finish(const std::string& id, double time_end) {
+        store->mark_done(id, layout.relative(layout.run_file(id)), 1.0, 10, 100,
+                         {{"time_end", time_end}}, std::nullopt);
+        study->refresh();
+    }
+    // An (empty) reference checkpoint at time t: the stages only look at its name.
+    void checkpoint_at(double t) {
+        fs::create_directories(layout.run_dir(pressure().reference));
+        char name[32];
+        std::snprintf(name, sizeof name, "/cp_%012lld.h5",
+                      static_cast<long long>(std::llround(t / plan::time_step(spec))));
+        std::ofstream(layout.run_dir(pressure().reference) + name) << "";
+    }
+    fs::path dir;
+    campaign::Spec spec;
+    plan::Layout layout;
+    std::unique_ptr<db::Store> store;
+    std::ostringstream log;
+    std::unique_ptr<farm::Study> study;
+    static constexpr double shear_start = 1.25;
+};
+
+TEST_F(Stages, AConsolidationIsOneJobUntilItIsInFlight) {
+    const auto jobs = farm::consolidation_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 1u);
+    const auto& job = std::get<farm::ConsolidateJob>(jobs[0]);
+    EXPECT_EQ(job.run, pressure().consolidate);
+    EXPECT_EQ(job.pressure_mpa, 40.0);
+    EXPECT_EQ(job.out, layout.run_file(job.run));
+    study->in_flight.insert(job.run);
+    EXPECT_TRUE(farm::consolidation_jobs(*study, pressure()).empty());
+}
+
+TEST_F(Stages, TheReferenceWaitsForItsConsolidationAndShearsForTheDuration) {
+    EXPECT_TRUE(farm::reference_jobs(*study, pressure()).empty());
+    finish(pressure().consolidate, shear_start);
+    const auto jobs = farm::reference_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 1u);
+    const auto& job = std::get<farm::ReferenceJob>(jobs[0]);
+    EXPECT_EQ(job.run, pressure().reference);
+    EXPECT_DOUBLE_EQ(job.until, shear_start + spec.shear.duration);
+    EXPECT_EQ(job.resume, "");
+    EXPECT_EQ(job.start, layout.absolute(study->row(pressure().consolidate).output));
+    EXPECT_EQ(job.checkpoint_prefix, layout.checkpoint_prefix(job.run));
+}
+
+TEST_F(Stages, ListedTimesAreKnownOnceConsolidatedAndRecordedOnThePerturbedRuns) {
+    farm::settle_vibration_times(*study, pressure());
+    EXPECT_FALSE(pressure().times_known);
+    finish(pressure().consolidate, shear_start);
+    farm::settle_vibration_times(*study, pressure());
+    ASSERT_TRUE(pressure().times_known);
+    ASSERT_EQ(pressure().t_prime.size(), 2u);
+    EXPECT_DOUBLE_EQ(pressure().t_prime[0], shear_start + 0.35);
+    EXPECT_DOUBLE_EQ(pressure().t_prime[1], shear_start + 0.5);
+    for (const auto& [id, r] : study->rows)
+        if (r.kind == "perturbed") {
+            ASSERT_TRUE(r.t_prime);
+            EXPECT_DOUBLE_EQ(*r.t_prime, pressure().t_prime.at(*r.vibration_index));
+        }
+}
+
+TEST_F(Stages, AForkPointStartsOnceTheRunningReferenceHasACheckpointPastItsTime) {
+    finish(pressure().consolidate, shear_start);
+    farm::settle_vibration_times(*study, pressure());
+    store->mark_running(pressure().reference);
+    study->refresh();
+    EXPECT_TRUE(farm::fork_point_jobs(*study, pressure()).empty());
+    checkpoint_at(shear_start + 0.2);  // before both times
+    EXPECT_TRUE(farm::fork_point_jobs(*study, pressure()).empty());
+    checkpoint_at(shear_start + 0.4);  // past the first
+    auto jobs = farm::fork_point_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 1u);
+    const auto& fork = std::get<farm::ForkPointJob>(jobs[0]);
+    EXPECT_EQ(fork.index, 0);
+    EXPECT_DOUBLE_EQ(fork.t_prime, shear_start + 0.35);
+    EXPECT_DOUBLE_EQ(fork.fork_time, shear_start + 0.35 - spec.vibration.fork_lead);
+    EXPECT_EQ(fork.checkpoints.size(), 2u);
+    EXPECT_EQ(farm::job_key(jobs[0]), "fork:" + pressure().reference.substr(0, 16) + ":0");
+    study->in_flight.insert(farm::job_key(jobs[0]));
+    EXPECT_TRUE(farm::fork_point_jobs(*study, pressure()).empty());
+    finish(pressure().reference, shear_start + spec.shear.duration);  // done: every time
+    EXPECT_EQ(farm::fork_point_jobs(*study, pressure()).size(), 1u);
+}
+
+TEST_F(Stages, TheControlRunsFirstAndTheOthersOnceItIsDone) {
+    finish(pressure().consolidate, shear_start);
+    farm::settle_vibration_times(*study, pressure());
+    EXPECT_TRUE(farm::perturbed_jobs(*study, pressure()).empty());  // no fork point yet
+    const std::string fork = layout.fork_file(pressure().reference, 0);
+    fs::create_directories(fs::path(fork).parent_path());
+    std::ofstream(fork) << "";
+    store->set_fork_point({pressure().reference, 0, pressure().t_prime[0],
+                           pressure().t_prime[0] - 0.1, 0.5, 3.0, layout.relative(fork)});
+    auto jobs = farm::perturbed_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 1u);
+    const auto& control = std::get<farm::PerturbedJob>(jobs[0]);
+    EXPECT_EQ(control.amplitude, 0.0);
+    EXPECT_EQ(control.twin, 0);
+    EXPECT_EQ(control.start, fork);
+    finish(control.run, pressure().t_prime[0] + 0.3);
+    jobs = farm::perturbed_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 3u);  // two amplitudes and the twin, all at the first time
+    for (const auto& job : jobs) EXPECT_EQ(std::get<farm::PerturbedJob>(job).index, 0);
+}
+
+TEST_F(Stages, TheSchedulerFillsTheFarmsSlotsInTheOrderOfTheStageGraph) {
+    struct FakeFarm : farm::Farm {
+        std::vector<nlohmann::json> submitted;
+        int slots() const override { return 2; }
+        int busy() const override { return static_cast<int>(submitted.size()); }
+        void submit(const nlohmann::json& job) override { submitted.push_back(job); }
+        std::vector<nlohmann::json> events(double) override { return {}; }
+        void shutdown() override {}
+        std::string describe() const override { return "fake"; }
+    } farm;
+    farm::submit_ready_jobs(*study, farm);
+    ASSERT_EQ(farm.submitted.size(), 1u);  // the consolidation only
+    EXPECT_EQ(farm.submitted[0]["kind"], "consolidate");
+    EXPECT_EQ(store->run(pressure().consolidate)->state, "running");
+    nlohmann::json done = farm.submitted[0];
+    done["event"] = "done";
+    done["time_end"] = shear_start;
+    farm::record_event(*study, done);
+    EXPECT_TRUE(study->in_flight.empty());
+    farm::submit_ready_jobs(*study, farm);
+    ASSERT_EQ(farm.submitted.size(), 2u);
+    EXPECT_EQ(farm.submitted[1]["kind"], "reference");
+    const farm::CampaignTotals totals = farm::tally(*study);
+    EXPECT_EQ(totals.done, 1);
+    EXPECT_EQ(totals.not_run, static_cast<int>(study->rows.size()) - 1);
+}
+
+TEST(Jobs, EveryKindSurvivesItsTripThroughJson) {
+    const farm::PerturbedJob p{"run3", 40, "fork.h5", 1e-4, 1, 2.5, 1, "p.h5"};
+    const std::vector<farm::Job> jobs = {
+        farm::ConsolidateJob{"run1", 4, "c.h5"},
+        farm::ReferenceJob{"run2", 4, "c.h5", "cp.h5", 21.5, {1.0, 2.0}, "r.h5", "cp"},
+        farm::ForkPointJob{"run2", 3, 4, "c.h5", {{"cp_1.h5", 1.0}}, 2.5, 2.4, "f.h5"},
+        p,
+        farm::ClockAdvanceJob{p, 3.2},
+        farm::ClockAdvanceJob{p, std::nullopt}};
+    for (const farm::Job& job : jobs) {
+        const nlohmann::json j = farm::to_json(job);
+        EXPECT_EQ(farm::to_json(farm::job_from_json(j)), j);
+        EXPECT_EQ(farm::job_from_json(j).index(), job.index());
+    }
+    EXPECT_EQ(farm::job_key(jobs[0]), "run1");
+    EXPECT_FALSE(farm::job_run(jobs[2]));
+    EXPECT_THROW(farm::job_from_json({{"kind", "bake"}}), ConfigError);
+}
+
+}  // namespace
