@@ -238,6 +238,12 @@ void read_times_rule(JsonReader& r, const json& o, const std::string& path, Time
     } else {
         rule.count = static_cast<int>(r.integer(o, path, "count", std::nullopt, 1));
         rule.after = r.number(o, path, "after", 1.0, positive("t0 after the start of shear"));
+        const json pick = o.value("pick", json("finished"));
+        if (pick != "finished" && pick != "online")
+            r.error(path + "/pick", pick,
+                    "must be \"finished\" (from the finished reference, the default) or "
+                    "\"online\" (from the part of the reference already run)");
+        rule.online = pick == "online";
     }
 }
 
@@ -247,7 +253,7 @@ void read_vibration_times(JsonReader& r, const json& doc, Spec& s) {
     const json vt = doc.value("vibration_times", json());
     s.times.assign(s.pressures_mpa.size(), TimesRule{});
     if (vt.is_object()) {
-        r.object(vt, "/vibration_times", {"count", "after", "times"});
+        r.object(vt, "/vibration_times", {"count", "after", "times", "pick"});
         TimesRule rule;
         read_times_rule(r, vt, "/vibration_times", rule);
         s.times.assign(s.pressures_mpa.size(), rule);
@@ -255,7 +261,8 @@ void read_vibration_times(JsonReader& r, const json& doc, Spec& s) {
         std::vector<bool> have(s.pressures_mpa.size(), false);
         for (size_t k = 0; k < vt.size(); ++k) {
             const std::string path = "/vibration_times/" + std::to_string(k);
-            if (!r.object(vt[k], path, {"pressure_MPa", "count", "after", "times"})) continue;
+            if (!r.object(vt[k], path, {"pressure_MPa", "count", "after", "times", "pick"}))
+                continue;
             const double p = r.number(vt[k], path, "pressure_MPa", std::nullopt, positive("MPa"));
             const auto it = std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), p);
             if (it == s.pressures_mpa.end()) {
@@ -326,9 +333,10 @@ void read_clock_advance(JsonReader& r, const json& doc, Spec& s) {
     const auto at = std::find(s.pressures_mpa.begin(), s.pressures_mpa.end(), clock.pressure_mpa);
     if (clock.times > 0 && at != s.pressures_mpa.end()) {
         const TimesRule& rule = s.times[at - s.pressures_mpa.begin()];
-        if (!rule.listed.empty())
+        if (!rule.listed.empty() || rule.online)
             r.error("/clock_advance/times", ca.value("times", json()),
-                    "needs vibration times picked at pressure_MPa, not listed (or 0)");
+                    "needs vibration times picked from the finished reference at pressure_MPa, "
+                    "not listed or picked online (or 0)");
         else if (clock.times > rule.count)
             r.error("/clock_advance/times", ca.value("times", json()),
                     "must be at most the count of vibration times at pressure_MPa (" +

@@ -40,6 +40,9 @@ struct TimesRule {
     std::vector<double> listed;  // empty: pick
     int count = 0;
     double after = 0.0;  // earliest t' as time after the start of shear (t0)
+    // "pick": "online": picked from the part of the running reference already run, one per equal
+    // part of the shear (plan/pick_times.hpp: online_part); default: from the finished reference.
+    bool online = false;
 };
 
 // The clock advance at stick-slip (optional): at one pressure, the perturbed runs of these

@@ -17,9 +17,9 @@ bool fork_point_ready(const Study& study, const PressureStages& ps, int index) {
 
 std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps) {
     std::vector<Job> jobs;
-    if (!ps.times_known) return jobs;
     const campaign::Spec& spec = study.spec;
     for (int i = 0; i < static_cast<int>(ps.t_prime.size()); ++i) {
+        if (std::isnan(ps.t_prime[i])) continue;
         ForkPointJob job;
         job.reference = ps.reference;
         job.index = i;
@@ -40,10 +40,6 @@ std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps) {
     return jobs;
 }
 
-namespace {
-
-// The reference's series up to a sample at or after t: from its first checkpoint that holds
-// one, else its run file. Each is a prefix of the finished run's series, bit for bit.
 Series reference_series_past(const Study& study, const std::string& reference, double t) {
     for (const auto& [time, path] :
          plan::reference_checkpoints(study.spec, study.layout, reference)) {
@@ -53,8 +49,6 @@ Series reference_series_past(const Study& study, const std::string& reference, d
     }
     return read_series(study.layout.absolute(study.row(reference).output));
 }
-
-}  // namespace
 
 db::ForkPoint fork_point_of(const Study& study, const ForkPointJob& job) {
     db::ForkPoint f;

@@ -35,9 +35,8 @@ bool perturbed_ready(const Study& study, const PressureStages& ps, const db::Run
 
 std::vector<Job> perturbed_jobs(Study& study, PressureStages& ps) {
     std::vector<Job> jobs;
-    if (!ps.times_known) return jobs;
     for (int i = 0; i < static_cast<int>(ps.t_prime.size()); ++i) {
-        if (!fork_point_ready(study, ps, i)) continue;
+        if (std::isnan(ps.t_prime[i]) || !fork_point_ready(study, ps, i)) continue;
         const auto fork = study.store.fork_point(ps.reference, i);
         const db::RunRow* control = study.control(ps.reference, i);
         for (const db::RunRow* r : study.perturbed_runs(ps.reference, i)) {

@@ -30,6 +30,9 @@ std::vector<Job> reference_jobs(const Study& study, const PressureStages& ps);
 void settle_vibration_times(Study& study, PressureStages& ps);
 // Whether the reference has run past time t (done, or a checkpoint at or after t on disk).
 bool reference_reached(const Study& study, const PressureStages& ps, double t);
+// The reference's series up to a sample at or after t: from its first checkpoint that holds one,
+// else its run file. Each is a prefix of the finished run's series, bit for bit.
+Series reference_series_past(const Study& study, const std::string& reference, double t);
 
 std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps);
 // The fork point made by `job`, with the reference's mu and shear stress at t' (the sample

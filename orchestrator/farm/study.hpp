@@ -21,9 +21,10 @@ struct PressureStages {
     double pressure_mpa = 0;
     size_t index = 0;  // in spec.pressures_mpa and spec.times
     std::string consolidate, reference;
-    bool times_known = false;
-    std::vector<double> t_prime;             // absolute, once known
-    bool checkpoints_pruned = false;         // once the reference is done and the times are known
+    bool times_known = false;         // all of them
+    std::vector<double> t_prime;      // absolute; NaN: not known yet (picked online) or none found
+    int decided = 0;                  // picked online: the parts decided so far
+    bool checkpoints_pruned = false;  // once the reference is done and the times are known
     std::optional<Series> reference_series;  // the finished reference's, read once
 };
 

@@ -49,6 +49,7 @@ CampaignTotals tally(const Study& study) {
     // Each fork's catch-up from the nearest reference checkpoint before it.
     for (const auto& ps : study.pressures)
         for (double t_prime : ps.t_prime) {
+            if (std::isnan(t_prime)) continue;
             const double lead =
                 std::fmod(t_prime - spec.vibration.fork_lead - study.store.time_end(ps.consolidate),
                           plan::checkpoint_spacing(spec));

@@ -55,10 +55,37 @@ std::vector<double> picked_times(Study& study, PressureStages& ps) {
 void record_t_prime(Study& study, const PressureStages& ps) {
     for (const auto& [id, r] : study.rows) {
         if (r.kind != "perturbed" || r.parent != ps.reference || !r.vibration_index) continue;
-        if (*r.vibration_index < static_cast<int>(ps.t_prime.size()))
+        if (*r.vibration_index < static_cast<int>(ps.t_prime.size()) &&
+            !std::isnan(ps.t_prime[*r.vibration_index]))
             study.store.set_t_prime(id, ps.t_prime[*r.vibration_index]);
     }
     study.refresh();
+}
+
+// Picked online (plan/pick_times.hpp: pick_online): the parts the reference has run past, in
+// order; true once every part is decided.
+bool pick_online_times(Study& study, PressureStages& ps) {
+    const campaign::Spec& spec = study.spec;
+    const campaign::TimesRule& rule = spec.times[ps.index];
+    const double shear_start = study.shear_start(ps);
+    const double t_to = shear_start + spec.shear.duration - plan::window_end(spec, 0.0) - 0.01;
+    ps.t_prime.resize(static_cast<size_t>(rule.count), NAN);
+    for (int k = ps.decided; k < rule.count; ++k) {
+        const plan::OnlinePart part =
+            plan::online_part(shear_start + rule.after, t_to, rule.count, k);
+        if (!reference_reached(study, ps, part.decided_at)) return false;
+        ps.t_prime[k] =
+            plan::pick_online(reference_series_past(study, ps.reference, part.decided_at), part);
+        ps.decided = k + 1;
+        if (std::isnan(ps.t_prime[k]))
+            study.log << "[warn] " << ps.pressure_mpa << " MPa: no vibration time in [" << part.from
+                      << ", " << part.to << "] (picked online)\n";
+        else
+            study.log << "[info] " << ps.pressure_mpa << " MPa: vibration time " << k + 1 << " of "
+                      << rule.count << " picked online: " << ps.t_prime[k] << "\n";
+        record_t_prime(study, ps);
+    }
+    return true;
 }
 
 }  // namespace
@@ -66,7 +93,9 @@ void record_t_prime(Study& study, const PressureStages& ps) {
 void settle_vibration_times(Study& study, PressureStages& ps) {
     if (!ps.times_known) {
         const campaign::TimesRule& rule = study.spec.times[ps.index];
-        if (!rule.listed.empty() && study.done(ps.consolidate)) {
+        if (rule.online) {
+            if (!study.done(ps.consolidate) || !pick_online_times(study, ps)) return;
+        } else if (!rule.listed.empty() && study.done(ps.consolidate)) {
             const double shear_start = study.shear_start(ps);
             for (double t : rule.listed) ps.t_prime.push_back(shear_start + t);
         } else if (rule.listed.empty() && study.done(ps.reference)) {
@@ -97,6 +126,7 @@ void prune_fork_checkpoints(const Study& study, const PressureStages& ps) {
     const auto cps = plan::reference_checkpoints(spec, study.layout, ps.reference);
     std::set<fs::path> keep;
     for (double t : ps.t_prime) {  // the latest checkpoint at or before each fork time
+        if (std::isnan(t)) continue;
         auto it = cps.upper_bound(t - spec.vibration.fork_lead + 1e-12);
         if (it != cps.begin()) keep.insert(std::prev(it)->second);
     }

@@ -81,4 +81,19 @@ PickResult pick_vibration_times(const Series& ref, double t_from, double t_to,
     return out;
 }
 
+OnlinePart online_part(double t_from, double t_to, int count, int k) {
+    const double length = (t_to - t_from) / std::max(1, count);
+    const double to = t_from + (k + 1) * length;
+    return {t_from + k * length, to, to + online_lookahead};
+}
+
+double pick_online(const Series& reference, const OnlinePart& part) {
+    Series cut = reference;
+    const auto& t = cut.column("time");
+    const auto end = std::upper_bound(t.begin(), t.end(), part.decided_at + 1e-12);
+    cut.truncate(static_cast<size_t>(end - t.begin()));
+    const PickResult picked = pick_vibration_times(cut, part.from, part.to, PickRule{1});
+    return picked.times.empty() ? NAN : picked.times.front();
+}
+
 }  // namespace gouge::plan

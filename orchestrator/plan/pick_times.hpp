@@ -33,4 +33,17 @@ struct PickResult {
 PickResult pick_vibration_times(const Series& reference, double t_from, double t_to,
                                 const PickRule& rule);
 
+// Picking online ("pick": "online"): [t_from, t_to] is cut into `count` equal parts, and time k
+// is the one time the rule above picks in part k from the reference's series up to `decided_at`
+// (the part's end plus online_lookahead, room for the slip definition to see the next slip). It
+// is decided as soon as the running reference has got there, and is the same whenever it is
+// decided (the series is cut there).
+inline constexpr double online_lookahead = 0.5;  // t0
+struct OnlinePart {
+    double from = 0, to = 0, decided_at = 0;
+};
+OnlinePart online_part(double t_from, double t_to, int count, int k);
+// NaN when the part holds no candidate.
+double pick_online(const Series& reference, const OnlinePart& part);
+
 }  // namespace gouge::plan

@@ -55,9 +55,10 @@ std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
         const campaign::TimesRule& rule = spec.times[pi];
         const int n = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
         for (int i = 0; i < n; ++i) {
-            const json times = rule.listed.empty()
-                                   ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
-                                   : json{{"listed", rule.listed[i]}};
+            json times = rule.listed.empty()
+                             ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
+                             : json{{"listed", rule.listed[i]}};
+            if (rule.online) times["online"] = true;  // only then: the default's ids stay
             // The amplitudes (0 first: the control), then the twins of the control.
             const size_t n_runs = spec.amplitudes.size() + static_cast<size_t>(spec.twins);
             for (size_t k = 0; k < n_runs; ++k) {

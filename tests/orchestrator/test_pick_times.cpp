@@ -143,4 +143,31 @@ TEST(PickTimes, SteadySlidingSpreadsTheTimesEvenly) {
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.times[k], 2.0 + 16.0 * (k + 0.5) / 4, 1e-12);
 }
 
+// "pick": "online": time k lies in part k of the interval, and is decided from the series up to
+// the part's end plus the lookahead: a longer series (the reference run further, or finished)
+// gives the same time, so it does not matter at which checkpoint it was judged.
+TEST(PickTimes, OnlinePicksLieInTheirPartAndAreTheSameFromAnyLongerSeries) {
+    const Series full = sawtooth(60.0);
+    for (int k = 0; k < 4; ++k) {
+        const plan::OnlinePart part = plan::online_part(5.0, 55.0, 4, k);
+        EXPECT_DOUBLE_EQ(part.from, 5.0 + 12.5 * k);
+        EXPECT_DOUBLE_EQ(part.to, 5.0 + 12.5 * (k + 1));
+        EXPECT_DOUBLE_EQ(part.decided_at, part.to + plan::online_lookahead);
+        Series cut = full;  // the reference just past the decision point
+        const auto& t = cut.column("time");
+        cut.truncate(static_cast<size_t>(
+            std::upper_bound(t.begin(), t.end(), part.decided_at + 3 * kSample) - t.begin()));
+        const double online = plan::pick_online(cut, part);
+        ASSERT_FALSE(std::isnan(online)) << k;
+        EXPECT_EQ(online, plan::pick_online(full, part)) << k;
+        EXPECT_GE(online, part.from);
+        EXPECT_LE(online, part.to);
+        for (const auto& [start, end] : slips_of(full))  // inside a stick phase
+            EXPECT_FALSE(online > start - 0.15 && online < end + 0.1) << k;
+    }
+    Series steady({"time", "mu"});
+    for (long i = 0; i * kSample <= 20.0; ++i) steady.append({i * kSample, 0.4});
+    EXPECT_NEAR(plan::pick_online(steady, plan::online_part(2.0, 18.0, 4, 1)), 8.0, 1e-12);
+}
+
 }  // namespace

@@ -181,6 +181,46 @@ TEST_F(Stages, TheSchedulerFillsTheFarmsSlotsInTheOrderOfTheStageGraph) {
     EXPECT_EQ(totals.not_run, static_cast<int>(study->rows.size()) - 1);
 }
 
+// "pick": "online" is read, gives its runs ids of their own (the default's stay), and anything
+// else is refused naming its JSON pointer; the clock advance's times need the finished reference.
+TEST(OnlinePicks, TheModeIsReadAndOnlyItsRunsGetOtherIds) {
+    const fs::path dir = fs::temp_directory_path() / ("gouge_online_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    auto variant = [&](const std::string& name, nlohmann::json times) {
+        times["times"] = nullptr;  // the base's listed times go (a JSON merge patch)
+        const fs::path file = dir / name;
+        std::ofstream(file) << nlohmann::json{{"base", smoke}, {"vibration_times", times}}.dump();
+        return file.string();
+    };
+    const auto ids = [](const campaign::Spec& spec) {
+        std::vector<std::string> out;
+        for (const auto& r : plan::plan_runs(spec)) out.push_back(r.id);
+        return out;
+    };
+    const campaign::Spec finished =
+        campaign::read_spec(variant("finished.json", {{"count", 2}, {"after", 0.1}}));
+    const campaign::Spec online = campaign::read_spec(
+        variant("online.json", {{"count", 2}, {"after", 0.1}, {"pick", "online"}}));
+    const campaign::Spec named = campaign::read_spec(
+        variant("named.json", {{"count", 2}, {"after", 0.1}, {"pick", "finished"}}));
+    EXPECT_FALSE(finished.times[0].online);
+    EXPECT_TRUE(online.times[0].online);
+    const auto a = ids(finished), b = ids(online);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(a[0], b[0]);  // the consolidation and the reference are the same runs
+    EXPECT_EQ(a[1], b[1]);
+    for (size_t k = 2; k < a.size(); ++k) EXPECT_NE(a[k], b[k]);
+    EXPECT_EQ(ids(named), a);
+    try {
+        campaign::read_spec(variant("bad.json", {{"count", 2}, {"after", 0.1}, {"pick", "soon"}}));
+        ADD_FAILURE() << "\"pick\": \"soon\" was accepted";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("/vibration_times/pick"), std::string::npos)
+            << e.what();
+    }
+    fs::remove_all(dir);
+}
+
 TEST(Jobs, EveryKindSurvivesItsTripThroughJson) {
     const farm::PerturbedJob p{"run3", 40, "fork.h5", 1e-4, 1, 2.5, 1, "p.h5"};
     const std::vector<farm::Job> jobs = {
