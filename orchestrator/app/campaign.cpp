@@ -196,7 +196,7 @@ void print_eta(const std::string& dir, const std::vector<db::RunRow>& runs, db::
     std::cout << line;
 }
 
-int do_status(const std::string& dir) {
+int print_status(const std::string& dir) {
     db::Store store(db_of(dir), true);
     const auto runs = store.runs();
     std::map<std::string, std::map<std::string, int>> counts;
@@ -227,8 +227,8 @@ int do_status(const std::string& dir) {
     return 0;
 }
 
-int do_query(const std::string& dir, const std::string& what, std::optional<double> pressure,
-             const std::string& format, const std::string& sql) {
+int print_query(const std::string& dir, const std::string& what, std::optional<double> pressure,
+                const std::string& format, const std::string& sql) {
     {
         // A folder written by an older gouge gets the new (empty) columns first: a few ALTER
         // TABLEs, the one write a query makes.
@@ -262,8 +262,8 @@ int do_query(const std::string& dir, const std::string& what, std::optional<doub
     return 0;
 }
 
-int do_compare(const std::string& a, const std::string& b, const std::vector<std::string>& seeds,
-               const std::string& format) {
+int print_comparison(const std::string& a, const std::string& b,
+                     const std::vector<std::string>& seeds, const std::string& format) {
     auto drops = [](const std::string& dir) {
         db::Connection c(db_of(dir), true);
         return db::query_friction_drops(c, std::nullopt);
@@ -347,13 +347,14 @@ int run_command_line(const CommandLine& cl, int rank, int ranks) {
         return run_or_resume(dir + "/campaign.json", dir, cl.machine, rank, ranks);
     }
     if (rank > 0) return 0;
-    if (*cl.status) return do_status(cl.dir);
+    if (*cl.status) return print_status(cl.dir);
     if (*cl.query)
-        return do_query(cl.dir, cl.what,
-                        std::isnan(cl.pressure) ? std::nullopt : std::optional<double>(cl.pressure),
-                        cl.format, cl.sql);
+        return print_query(cl.dir, cl.what,
+                           std::isnan(cl.pressure) ? std::nullopt
+                                                   : std::optional<double>(cl.pressure),
+                           cl.format, cl.sql);
     if (*cl.report) return run_report(cl.report_request);
-    if (*cl.compare) return do_compare(cl.dir, cl.dir_b, cl.seeds, cl.format);
+    if (*cl.compare) return print_comparison(cl.dir, cl.dir_b, cl.seeds, cl.format);
     return 0;
 }
 

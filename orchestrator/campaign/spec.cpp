@@ -335,8 +335,8 @@ void read_clock_advance(JsonReader& r, const json& doc, Spec& s) {
         const TimesRule& rule = s.times[at - s.pressures_mpa.begin()];
         if (!rule.listed.empty() || rule.online)
             r.error("/clock_advance/times", ca.value("times", json()),
-                    "needs vibration times picked from the finished reference at pressure_MPa, "
-                    "not listed or picked online (or 0)");
+                    "needs vibration times picked at pressure_MPa from the finished reference, not "
+                    "listed or picked online (or 0)");
         else if (clock.times > rule.count)
             r.error("/clock_advance/times", ca.value("times", json()),
                     "must be at most the count of vibration times at pressure_MPa (" +

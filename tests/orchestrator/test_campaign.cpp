@@ -542,42 +542,66 @@ TEST_F(Campaign, ClockAdvanceRunsAreListedAndWithoutANextSlipChangeNothing) {
     EXPECT_EQ(measures_only(drops(dir / "study")), measures_only(*baseline));
 }
 
+// The smoke study with a longer reference and `times` as its vibration times, run with two jobs
+// and with one (no fork can start early then); the two folders and the two-job run's log.
+struct SideBySide {
+    fs::path two_jobs, one_job;
+    std::string log;
+};
+SideBySide run_side_by_side(const fs::path& dir, const json& times) {
+    fs::remove_all(dir);
+    const fs::path file = smoke_variant(
+        dir, "smoke_long.json", {{"shear", {{"duration", 4.0}}}, {"vibration_times", times}});
+    SideBySide out{dir / "two_jobs", dir / "one_job", ""};
+    for (const int jobs : {2, 1}) {
+        const CommandResult r = run_command(bin + " run " + file.string() + " --workdir " +
+                                            (jobs == 2 ? out.two_jobs : out.one_job).string() +
+                                            " --threads-per-run 1 --jobs " + std::to_string(jobs));
+        EXPECT_EQ(r.exit_code, 0) << r.out;
+        if (jobs == 2) out.log = r.out;
+    }
+    return out;
+}
+
+// Every table of the two folders is the same.
+void expect_the_same_tables(const SideBySide& s) {
+    EXPECT_EQ(drops(s.two_jobs), drops(s.one_job));
+    for (const char* table : {"energies", "thresholds", "clock-advance"}) {
+        auto csv = [&](const fs::path& dir) {
+            return run_command(bin + " query " + dir.string() + " " + table + " --format csv").out;
+        };
+        EXPECT_EQ(csv(s.two_jobs), csv(s.one_job)) << table;
+    }
+    const std::string forks = " --sql 'SELECT * FROM fork_points ORDER BY vibration_index'";
+    EXPECT_EQ(run_command(bin + " query " + s.two_jobs.string() + forks).out,
+              run_command(bin + " query " + s.one_job.string() + forks).out);
+}
+
 // Forks start while the reference still runs: with a listed time, the fork point is made once
 // the reference has written a checkpoint past it, so beside a long reference the first control
 // is done before the reference is. The tables are those of one job at a time (no early fork).
 TEST_F(Campaign, ForksOfListedTimesStartWhileTheReferenceRunsWithTheTablesOfOneJob) {
-    const fs::path dir = *root / "early_forks";
-    fs::remove_all(dir);
-    const fs::path file =
-        smoke_variant(dir, "smoke_long.json",
-                      {{"shear", {{"duration", 2.0}}}, {"vibration_times", {{"times", {0.35}}}}});
-    auto study = [&](const std::string& name, int jobs) {
-        const fs::path out = dir / name;
-        const CommandResult r =
-            run_command(bin + " run " + file.string() + " --workdir " + out.string() +
-                        " --threads-per-run 1 --jobs " + std::to_string(jobs));
-        EXPECT_EQ(r.exit_code, 0) << r.out;
-        return out;
-    };
-    const fs::path side_by_side = study("two_jobs", 2), one = study("one_job", 1);
-    const CommandResult q = run_command(
-        bin + " query " + side_by_side.string() +
-        " --sql \"SELECT kind, amplitude, twin, finished FROM runs WHERE kind = 'reference' OR "
-        "(amplitude = 0 AND twin IS NULL)\" --format json");
+    const SideBySide s = run_side_by_side(*root / "early_forks", {{"times", {0.35}}});
+    const CommandResult q =
+        run_command(bin + " query " + s.two_jobs.string() +
+                    " --sql \"SELECT kind, finished FROM runs WHERE kind = 'reference' OR "
+                    "(amplitude = 0 AND twin IS NULL)\" --format json");
     ASSERT_EQ(q.exit_code, 0) << q.out;
     double reference = NAN, control = NAN;
     for (const json& row : json::parse(q.out))
         (row["kind"] == "reference" ? reference : control) = row["finished"].get<double>();
     EXPECT_LT(control, reference) << q.out;
-    EXPECT_EQ(drops(side_by_side), drops(one));
-    for (const char* table : {"energies", "thresholds", "clock-advance"}) {
-        const std::string a =
-            run_command(bin + " query " + side_by_side.string() + " " + table + " --format csv")
-                .out;
-        EXPECT_EQ(a,
-                  run_command(bin + " query " + one.string() + " " + table + " --format csv").out)
-            << table;
-    }
+    expect_the_same_tables(s);
+}
+
+// Times picked online are decided from the part of the reference already run, whenever the
+// scheduler looks: two jobs (forks beside the reference) give the tables of one.
+TEST_F(Campaign, TimesPickedOnlineGiveTheTablesOfOneJob) {
+    const SideBySide s =
+        run_side_by_side(*root / "online_picks",
+                         {{"times", nullptr}, {"count", 2}, {"after", 0.1}, {"pick", "online"}});
+    EXPECT_NE(s.log.find("vibration time 1 of 2 picked online"), std::string::npos) << s.log;
+    expect_the_same_tables(s);
 }
 
 TEST_F(Campaign, ASecondRunOnABusyFolderIsRefused) {
