@@ -57,6 +57,30 @@ std::string latest_intact_checkpoint(const campaign::Spec& spec, const plan::Lay
     return "";
 }
 
+// Fork points still to be made whose reference has run past them (done, or with a checkpoint
+// after the fork time: such a fork starts while the reference still runs): the checkpoints they
+// start from.
+void check_fork_sources(const campaign::Spec& spec, const plan::Layout& layout, db::Store& store,
+                        Verified& v, std::ostream& log) {
+    std::set<std::pair<std::string, int>> made;
+    for (const db::ForkPoint& f : store.fork_points())
+        made.insert({f.reference_id, f.vibration_index});
+    std::map<std::pair<std::string, int>, double> to_make;  // -> fork time
+    for (const db::RunRow& r : store.runs())
+        if (r.kind == "perturbed" && r.parent && r.vibration_index && r.t_prime &&
+            r.state != "done" && !made.count({*r.parent, *r.vibration_index}))
+            to_make[{*r.parent, *r.vibration_index}] = *r.t_prime - spec.vibration.fork_lead;
+    std::set<std::string> references_done;
+    for (const db::RunRow& r : store.runs())
+        if (r.kind == "reference" && r.state == "done") references_done.insert(r.id);
+    for (const auto& [key, fork_time] : to_make) {
+        const auto cps = plan::reference_checkpoints(spec, layout, key.first);
+        const bool past = !cps.empty() && cps.rbegin()->first > fork_time + 1e-12;
+        if (references_done.count(key.first) || past)
+            latest_intact_checkpoint(spec, layout, key.first, fork_time + 1e-12, v, log);
+    }
+}
+
 }  // namespace
 
 Verified verify_finished_stages(const campaign::Spec& spec, const plan::Layout& layout,
@@ -114,21 +138,7 @@ Verified verify_finished_stages(const campaign::Spec& spec, const plan::Layout& 
         latest_intact_checkpoint(spec, layout, f.reference_id, f.fork_time, v, log);
     }
 
-    // Fork points still to be made, of finished references: the checkpoints they start from.
-    std::set<std::pair<std::string, int>> made;
-    for (const db::ForkPoint& f : store.fork_points())
-        made.insert({f.reference_id, f.vibration_index});
-    std::map<std::pair<std::string, int>, double> to_make;  // -> fork time
-    for (const db::RunRow& r : store.runs())
-        if (r.kind == "perturbed" && r.parent && r.vibration_index && r.t_prime &&
-            r.state != "done" && !made.count({*r.parent, *r.vibration_index}))
-            to_make[{*r.parent, *r.vibration_index}] = *r.t_prime - spec.vibration.fork_lead;
-    std::set<std::string> references_done;
-    for (const db::RunRow& r : store.runs())
-        if (r.kind == "reference" && r.state == "done") references_done.insert(r.id);
-    for (const auto& [key, fork_time] : to_make)
-        if (references_done.count(key.first))
-            latest_intact_checkpoint(spec, layout, key.first, fork_time + 1e-12, v, log);
+    check_fork_sources(spec, layout, store, v, log);
 
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
