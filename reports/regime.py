@@ -1,10 +1,12 @@
 """The regime of a sheared layer from its mu(t) and K(t): the one definition of a slip.
 
-A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0): it starts at the
-largest mu from `within` before the drop to its bottom (the peak it falls from) and ends where mu
-stops falling; slips closer
-than `merge` (0.1 t0) are one. The K background is the median of K outside slips (from `within`
-before a slip to 0.3 t0 after it); a slip's jump is its peak K over that background. Given the
+A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0) of time: from a
+sample, the samples up to `within` later (with 1e-12 of slack), however many they are. It starts
+at the largest mu from `within` before the drop to its bottom (the peak it falls from) and ends
+where mu stops falling; slips closer than `merge` (0.1 t0) are one. `slips` is the same algorithm
+as orchestrator/measure/slips.cpp, number for number (tests/reports/test_slip_parity.py).
+The K background is the median of K outside slips (from `within` before a slip to 0.3 t0 after
+it); a slip's jump is its peak K over that background. Given the
 bulk K as well (the run file's kinetic_energy_bulk: K without its 5 largest particle
 contributions, where a spinning rattler shows), the same three numbers of it carry `_bulk`.
 docs/regimes.md uses these numbers; scripts/regimes/analyze.py and bench/validate print them.
@@ -15,29 +17,63 @@ import numpy as np
 DROP, WITHIN, MERGE, AFTER = 0.01, 0.05, 0.1, 0.3
 
 
+def _window_ends(t, within):
+    """For every sample i, the last sample j with t[j] <= t[i] + within + 1e-12 and the first a
+    with t[a] >= t[i] - within - 1e-12, found by walking from i as orchestrator/measure/slips.cpp
+    does: a binary search where t never falls (the same samples), the walk itself elsewhere."""
+    n = len(t)
+    if n < 2 or bool(np.all(t[1:] >= t[:-1])):
+        last = np.searchsorted(t, t + within + 1e-12, side="right") - 1
+        first = np.searchsorted(t, t - within - 1e-12, side="left")
+        return np.maximum(last, np.arange(n)), np.minimum(first, np.arange(n))
+    last, first = np.arange(n), np.arange(n)
+    for i in range(n):
+        while last[i] + 1 < n and t[last[i] + 1] <= t[i] + within + 1e-12:
+            last[i] += 1
+        while first[i] > 0 and t[first[i] - 1] >= t[i] - within - 1e-12:
+            first[i] -= 1
+    return last, first
+
+
+def _first_min(x):
+    """The index of the first smallest of x as a scan keeping the first x[k] no later one is below
+    (`<`, so a NaN is never taken after the first sample, and one there is kept)."""
+    if not np.isnan(x).any():
+        return int(np.argmin(x))
+    k = 0
+    for q in range(1, len(x)):
+        if x[q] < x[k]:
+            k = q
+    return k
+
+
+def _first_max(x):
+    """As _first_min, for the first largest."""
+    return _first_min(-x)
+
+
 def slips(t, mu, drop=DROP, within=WITHIN, merge=MERGE):
-    """[(t_start, t_end)] of every slip in the samples (t ascending, roughly even)."""
-    t, mu = np.asarray(t, float), np.asarray(mu, float)
-    if len(t) < 2:
-        return []
-    w = max(1, int(round(within / float(np.median(np.diff(t))))))
+    """[(t_start, t_end)] of every slip in the samples (t ascending), exactly as
+    orchestrator/measure/slips.cpp finds them: the window of a sample is the samples up to
+    `within` (+ 1e-12) of time after it, whatever the spacing."""
+    n = min(len(t), len(mu))
+    t, mu = np.asarray(t, float)[:n], np.asarray(mu, float)[:n]
+    last, first = _window_ends(t, within)
     events, i = [], 0
-    while i < len(t) - 1:
-        j = min(len(t) - 1, i + w)
-        k = i + int(np.argmin(mu[i:j + 1]))
-        if mu[i] - mu[k] > drop:
-            a0 = max(0, i - w)
-            start = a0 + int(np.argmax(mu[a0:k + 1]))  # the peak before the fall
-            end = k
-            while end + 1 < len(t) and mu[end + 1] <= mu[end]:
-                end += 1
-            if events and t[start] - events[-1][1] < merge:
-                events[-1] = (events[-1][0], t[end])
-            else:
-                events.append((t[start], t[end]))
-            i = end + 1
-        else:
+    while i + 1 < n:
+        k = i + _first_min(mu[i:last[i] + 1])
+        if not mu[i] - mu[k] > drop:
             i += 1
+            continue
+        start = first[i] + _first_max(mu[first[i]:k + 1])  # the peak before the fall
+        end = k
+        while end + 1 < n and mu[end + 1] <= mu[end]:
+            end += 1
+        if events and t[start] - events[-1][1] < merge:
+            events[-1] = (events[-1][0], float(t[end]))
+        else:
+            events.append((float(t[start]), float(t[end])))
+        i = end + 1
     return events
 
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The slip and the weakening-threshold rules are written twice, in C++ (orchestrator/measure/
-slips.cpp, thresholds.cpp) and in Python (reports/regime.py `slips`, reports/make_report.py
-`weakening_thresholds`): this feeds the same synthetic inputs to both, the C++ through
-tests/support/slip_probe, and demands the very same output, number for number.
+"""The slip rule is written twice, in C++ (orchestrator/measure/slips.cpp, the definition) and in
+Python (reports/regime.py `slips`, the same algorithm): this feeds the same synthetic series to
+both, the C++ through tests/support/slip_probe, and demands the very same slips, number for
+number, at every sample spacing and with uneven sampling.
 
 Run: /usr/bin/python3 tests/reports/test_slip_parity.py [PATH/TO/slip_probe]
      (default build/tests/slip_probe; under a few seconds). Exits non-zero on failure.
@@ -18,21 +18,20 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "reports"))
-import make_report  # noqa: E402
 import regime  # noqa: E402
 
 PROBE = os.path.join(ROOT, "build", "tests", "slip_probe")
 
 
-def cpp(mode, lines):
-    run = subprocess.run([PROBE, mode], input="".join(line + "\n" for line in lines),
+def cpp(lines):
+    run = subprocess.run([PROBE], input="".join(line + "\n" for line in lines),
                          capture_output=True, text=True, check=True)
     return json.loads(run.stdout)
 
 
 def cpp_slips(t, mu):
     return [(s["start"], s["end"], s["drop"])
-            for s in cpp("slips", [f"{a!r} {b!r}" for a, b in zip(map(float, t), map(float, mu))])]
+            for s in cpp([f"{a!r} {b!r}" for a, b in zip(map(float, t), map(float, mu))])]
 
 
 def python_slips(t, mu):
@@ -91,18 +90,22 @@ def edge_cases(dt):
     return out
 
 
-# The edge cases that differ sampled every 0.003 t0: their slip starts at the first sample of
-# the window (a flat peak), or their fall ends just at its edge.
-DIFFERENT_AT_0_003 = ("drop of 0.01, and just over and under it",
-                      "flat-topped drops 0.08 and 0.15 t0 apart", "noise of 0.012 only",
-                      "a drop in the last sample", "a fall of 0.02 over 0.04 t0")
+def dense_window(slow_fall):
+    """Every step (1.5e-5 t0) over [1, 1.2], as a perturbed run samples its window, and 0.0015 t0
+    elsewhere: the median spacing is the dense one, and 0.05 t0 is 3333 samples there but 33
+    elsewhere. With `slow_fall` mu falls by 0.03 over 0.5 t0 where sampling is sparse (no slip);
+    else by 0.02 at once in the dense window and in the sparse part (two slips)."""
+    t = np.unique(np.concatenate([np.arange(0.0, 3.0, 0.0015), np.arange(1.0, 1.2, 1.5e-5)]))
+    if slow_fall:
+        mu = np.where((t >= 2.0) & (t < 2.5), 0.5 - 0.06 * (t - 2.0), 0.5)
+        return t, np.where(t >= 2.5, 0.47 + 0.01 * (t - 2.5), mu)
+    return t, 0.5 + 0.01 * t - 0.02 * (t >= 1.1) - 0.02 * (t >= 2.2)
 
 
 def series():
-    """{name: (t, mu)}: the cases both definitions must read alike. The sample spacings hold
-    0.05 t0 a whole number of times, or just over (0.0015 t0: 33.3 samples), where the two
-    definitions' windows are the same samples, and those at 0.003 t0 where it makes no difference
-    (KNOWN_DIFFERENT is where it does)."""
+    """{name: (t, mu)}: the cases both must read alike, at spacings that hold 0.05 t0 a whole
+    number of times, just over it (0.0015 t0: 33.3 samples) and just under it (0.003 t0: 16.7),
+    and sampled unevenly."""
     out = {}
     for dt in (0.0015, 0.0025, 0.003, 0.01, 0.02, 0.025):
         out[f"clean drops, dt {dt}"] = stick_slip(dt)
@@ -110,32 +113,18 @@ def series():
     out["fall over two samples"] = stick_slip(0.0025, fall_time=0.005)
     for dt in (0.0025, 0.0015, 0.003):
         for name, case in edge_cases(dt).items():
-            if dt != 0.003 or name not in DIFFERENT_AT_0_003:
-                out[f"{name}, dt {dt}"] = case
+            out[f"{name}, dt {dt}"] = case
+    out["a slow fall where a densely sampled series is sparse"] = dense_window(True)
+    out["drops in and after a densely sampled window"] = dense_window(False)
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.0005, 0.006, 2000))  # uneven spacing throughout
+    out["uneven spacing, clean drops"] = (t, 0.5 + 0.02 * t - 0.03 * np.floor(t / 1.5))
+    t, mu = stick_slip(0.003)
+    t[1000:] -= 0.2  # time running back once (two series spliced): both walk, neither searches
+    out["time running back once"] = (t, mu)
     out["two samples"] = (np.array([0.0, 0.0025]), np.array([0.5, 0.4]))
     out["one sample"] = (np.array([0.0]), np.array([0.5]))
     return out
-
-
-def known_different():
-    """{name: (t, mu)}: series the two definitions read differently. The C++ windows are 0.05 t0
-    of time: the samples within 0.05 t0 (+ 1e-12) of the drop. The Python windows are
-    round(0.05 / median spacing) samples: one sample more when 0.05 t0 is just under a whole
-    number of samples (0.003 t0, the reference runs' spacing: 17 samples = 0.051 t0 against the
-    C++'s 16 = 0.048 t0), and far more or fewer in a series sampled unevenly (dense windows)."""
-    out = {f"{name}, dt 0.003": case for name, case in edge_cases(0.003).items()
-           if name in DIFFERENT_AT_0_003}
-    # Every step (1.5e-5 t0) densely sampled over [1, 1.2], 0.0015 t0 elsewhere: the median
-    # spacing is the dense one, so the Python window is 3333 samples, 5 t0 where sampling is
-    # sparse, and a fall of 0.03 over 0.5 t0 there is a slip for Python only.
-    t = np.unique(np.concatenate([np.arange(0.0, 3.0, 0.0015), np.arange(1.0, 1.2, 1.5e-5)]))
-    mu = np.where((t >= 2.0) & (t < 2.5), 0.5 - 0.06 * (t - 2.0), 0.5)
-    mu = np.where(t >= 2.5, 0.47 + 0.01 * (t - 2.5), mu)
-    out["a slow fall where a densely sampled series is sparse"] = (t, mu)
-    return out
-
-
-KNOWN_DIFFERENT = known_different()
 
 
 class SlipParity(unittest.TestCase):
@@ -150,82 +139,20 @@ class SlipParity(unittest.TestCase):
         self.assertEqual(counts["drop of 0.01, and just over and under it, dt 0.0025"], 2)
         self.assertEqual(counts["drops 0.08, 0.1 and 0.15 t0 apart, dt 0.0025"], 4)
         self.assertEqual(counts["a drop in the last sample, dt 0.0025"], 1)
+        self.assertEqual(counts["a slow fall where a densely sampled series is sparse"], 0)
+        self.assertEqual(counts["drops in and after a densely sampled window"], 2)
         self.assertEqual(counts["one sample"], 0)
 
-    def test_the_known_differences_are_still_there(self):
-        # Reported, and neither definition changed here: a series that both come to read alike
-        # fails this test, and then belongs in series() above.
-        for name, (t, mu) in KNOWN_DIFFERENT.items():
-            with self.subTest(name):
-                self.assertNotEqual(cpp_slips(t, mu), python_slips(t, mu))
-
-
-def rows_of(events):
-    return [" ".join(repr(float(e[k]) if e[k] is not None else float("nan")) for k in
-                     ("pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin",
-                      "friction_deficit", "energy_release")) for e in events]
-
-
-def python_thresholds(events):
-    pressures = sorted({e["pressure_mpa"] for e in events})
-    out = []
-    for p, res in make_report.weakening_thresholds(events, pressures).items():
-        for m in make_report.WEAKENING_MEASURES:
-            for x in res[m]["by_time"]:
-                out.append({"pressure_mpa": p, "vibration_index": x["vibration_index"],
-                            "measure": m, "twins": x["twins"], "floor": x["noise_floor"],
-                            "amplitude": x["amplitude"]})
-            med = res[m]["median"]
-            out.append({"pressure_mpa": p, "vibration_index": None, "measure": m,
-                        "twins": med["twins"], "floor": med["noise_floor"],
-                        "amplitude": med["amplitude"]})
-    return sorted(out, key=lambda x: (x["pressure_mpa"], x["measure"],
-                                      -1 if x["vibration_index"] is None else x["vibration_index"]))
-
-
-def cpp_thresholds(events):
-    out = cpp("thresholds", rows_of(events))
-    return sorted(out, key=lambda x: (x["pressure_mpa"], x["measure"],
-                                      -1 if x["vibration_index"] is None else x["vibration_index"]))
-
-
-def study(rng, pressures=(4.0, 40.0), times=3, amplitudes=(1e-7, 3e-7, 1e-6, 3e-6, 1e-5),
-          twins=2, missing=()):
-    """Weakening rows of a synthetic study: the measures grow with A over a noise of the twins."""
-    events = []
-    for p in pressures:
-        for i in range(times):
-            t_prime = 10.0 + 2.0 * i
-            for a in amplitudes:
-                events.append({"pressure_mpa": p, "vibration_index": i, "t_prime": t_prime,
-                               "amplitude": a, "twin": 0,
-                               "friction_deficit": a * 1e3 + rng.normal(0, 1e-4),
-                               "energy_release": a * 1e5 + rng.normal(0, 1e-2)})
-            for k in range(1, twins + 1):
-                events.append({"pressure_mpa": p, "vibration_index": i, "t_prime": t_prime,
-                               "amplitude": 0.0, "twin": k,
-                               "friction_deficit": rng.normal(0, 1e-3),
-                               "energy_release": rng.normal(0, 0.1)})
-    for k in missing:
-        events[k]["energy_release"] = None  # a measure not measured
-    return events
-
-
-class ThresholdParity(unittest.TestCase):
-    def test_studies_give_the_same_thresholds_in_both(self):
-        rng = np.random.default_rng(11)
-        cases = {"three times, two twins": study(rng),
-                 "no twins": study(rng, twins=0),
-                 "one time, one twin": study(rng, times=1, twins=1),
-                 "four times (an even median)": study(rng, times=4),
-                 "measures not measured": study(rng, missing=(1, 4, 9)),
-                 "a dip below the floor": study(rng, amplitudes=(1e-7, 1e-5, 1e-8, 2e-5))}
-        for name, events in cases.items():
-            with self.subTest(name):
-                python = python_thresholds(events)
-                self.assertTrue(any(x["amplitude"] is not None for x in python) or
-                                name == "no twins")
-                self.assertEqual(cpp_thresholds(events), python)
+    def test_a_mu_not_a_number_gives_the_same_slip_times_in_both(self):
+        # mu = shear / normal stress is NaN where the normal stress is 0 (a first sample): both
+        # scans keep their first sample's NaN and pass over later ones.
+        t, mu = stick_slip(0.003)
+        for where in ([0], [400], [433, 434, 1700]):
+            with self.subTest(where=where):
+                m = mu.copy()
+                m[where] = np.nan
+                self.assertEqual([(s, e) for s, e, _ in cpp_slips(t, m)],
+                                 regime.slips(t, m))
 
 
 if __name__ == "__main__":

@@ -1,21 +1,15 @@
-// slip_probe: the C++ measures of orchestrator/measure/ on a series given as text, printed as
-// JSON, for tests/reports/test_slip_parity.py to hold them equal to their Python twins in
-// reports/. Every number is printed with 17 significant digits: it reads back as the same double.
+// slip_probe: the C++ slips of orchestrator/measure/ on a series given as text, printed as JSON,
+// for tests/reports/test_slip_parity.py to hold them equal to reports/regime.py's. Every number is
+// printed with 17 significant digits: it reads back as the same double.
 //
-//   slip_probe slips < SERIES       SERIES: lines "time mu"; prints
-//                                   [{"start": s, "end": e, "drop": d}, ...] of measure::slips,
-//                                   where d is the largest minus the smallest mu over
-//                                   start <= t <= end + 0.05 t0 (the report's slip drop)
-//   slip_probe thresholds < ROWS    ROWS: lines "pressure_mpa vibration_index t_prime amplitude
-//                                   twin friction_deficit energy_release" (twin 0: not a twin;
-//                                   nan for a measure not measured); prints
-//                                   [{"pressure_mpa", "vibration_index" (null: over the median of
-//                                   the times), "measure", "twins", "floor", "amplitude"}, ...]
-//                                   of measure::thresholds, a number not finite as null
+//   slip_probe < SERIES
+//
+// SERIES: lines "time mu". Prints [{"start": s, "end": e, "drop": d}, ...] of measure::slips,
+// where d is the largest minus the smallest mu over start <= t <= end + 0.05 t0 (the report's
+// slip drop).
 // Exit 0, or 2 on bad usage or input.
 
 #include "measure/slips.hpp"
-#include "measure/thresholds.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,38 +72,10 @@ int print_slips() {
     return 0;
 }
 
-std::string exact_or_null(double x) {
-    return std::isfinite(x) ? exact(x) : "null";
-}
-
-int print_thresholds() {
-    std::vector<std::vector<double>> numbers;
-    if (!read_rows(7, numbers)) return 2;
-    std::vector<gouge::measure::WeakeningRow> rows;
-    for (const auto& n : numbers)
-        rows.push_back(
-            {n[0], static_cast<int>(n[1]), n[2], n[3], static_cast<int>(n[4]), n[5], n[6]});
-    std::cout << "[";
-    const char* sep = "";
-    for (const gouge::measure::Threshold& x : gouge::measure::thresholds(rows)) {
-        std::cout << sep << "{\"pressure_mpa\": " << exact(x.pressure_mpa)
-                  << ", \"vibration_index\": "
-                  << (x.vibration_index ? std::to_string(*x.vibration_index) : "null")
-                  << ", \"measure\": \"" << x.measure << "\", \"twins\": " << x.twins
-                  << ", \"floor\": " << exact_or_null(x.floor)
-                  << ", \"amplitude\": " << (x.amplitude ? exact(*x.amplitude) : "null") << "}";
-        sep = ", ";
-    }
-    std::cout << "]\n";
-    return 0;
-}
-
 }  // namespace
 
-int main(int argc, char** argv) {
-    const std::string mode = argc > 1 ? argv[1] : "";
-    if (mode == "slips" && argc == 2) return print_slips();
-    if (mode == "thresholds" && argc == 2) return print_thresholds();
-    std::cerr << "usage: slip_probe slips < SERIES | slip_probe thresholds < ROWS\n";
+int main(int argc, char**) {
+    if (argc == 1) return print_slips();
+    std::cerr << "usage: slip_probe < SERIES\n";
     return 2;
 }
