@@ -19,6 +19,50 @@ std::string checkpoint_path(const std::string& prefix, std::int64_t step) {
     return prefix + buf;
 }
 
+namespace {
+
+// The last sample against a settle rule: normal stress, kinetic energy per gouge particle; with
+// no sample yet (zero steps of symplectic Euler take none) both NaN, neither holding.
+struct SettleState {
+    double sigma, ke;
+    bool stress_ok, energy_ok;
+};
+
+SettleState judge_settle(const Simulation& sim, const SettleRule& rule, size_t gouge_count) {
+    if (sim.series.rows() == 0) return {NAN, NAN, false, false};
+    const double sigma = sim.series.column("normal_stress").back();
+    const double ke = sim.series.column("kinetic_energy").back() /
+                      static_cast<double>(std::max<size_t>(gouge_count, 1));
+    return {sigma, ke, std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress,
+            ke <= rule.kinetic_energy};
+}
+
+// A run with a settle rule that ended unsettled: a run of zero steps (nothing to judge) and one
+// accepted on its stress warn, any other fails.
+void report_unsettled(const Simulation& sim, const RunRequest& req, const SettleState& st) {
+    const SettleRule& rule = *req.settle;
+    if (req.steps == 0) {
+        std::cerr << "[warn] " << req.label << ": zero steps, so not settled (t = " << sim.time()
+                  << "): the state as it was, the settle rule not judged\n";
+        return;
+    }
+    std::ostringstream state;
+    state << "normal stress " << st.sigma << " (target " << rule.stress << " +- "
+          << 100 * rule.tolerance << "%), kinetic energy per gouge particle " << st.ke << " (below "
+          << rule.kinetic_energy << " wanted)";
+    if (!(rule.accept_stress_at_limit && st.stress_ok)) {
+        std::ostringstream msg;
+        msg << req.label << ": did not settle within " << req.steps << " steps (t = " << sim.time()
+            << "): " << state.str();
+        throw NumericalError(msg.str());
+    }
+    std::cerr << "[warn] " << req.label << ": not settled at the step cap (t = " << sim.time()
+              << "), accepted on the stress alone (at_limit: accept_stress): " << state.str()
+              << "\n";
+}
+
+}  // namespace
+
 RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Provenance& prov,
                        const RunRequest& req) {
     using clock = std::chrono::steady_clock;
@@ -66,19 +110,7 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     std::int64_t settled_since = -1;
     size_t gouge_count = 0;
     for (const Group& g : sim.p.group) gouge_count += g.kind == Kind::gouge ? 1 : 0;
-    // The last sample against the rule: normal stress, kinetic energy per gouge particle.
-    struct SettleState {
-        double sigma, ke;
-        bool stress_ok, energy_ok;
-    };
-    auto settle_state = [&]() {
-        const SettleRule& rule = *req.settle;
-        const double sigma = sim.series.column("normal_stress").back();
-        const double ke = sim.series.column("kinetic_energy").back() /
-                          static_cast<double>(std::max<size_t>(gouge_count, 1));
-        return SettleState{sigma, ke, std::abs(sigma - rule.stress) <= rule.tolerance * rule.stress,
-                           ke <= rule.kinetic_energy};
-    };
+    auto settle_state = [&]() { return judge_settle(sim, *req.settle, gouge_count); };
     auto settled = [&]() {
         const SettleState st = settle_state();
         if (!st.stress_ok || !st.energy_ok) {
@@ -109,23 +141,7 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     summary.seconds = std::chrono::duration<double>(clock::now() - start).count();
     summary.particle_steps_per_second =
         static_cast<double>(summary.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
-    if (req.settle && !summary.settled) {
-        const SettleRule& rule = *req.settle;
-        const SettleState st = settle_state();
-        std::ostringstream state;
-        state << "normal stress " << st.sigma << " (target " << rule.stress << " +- "
-              << 100 * rule.tolerance << "%), kinetic energy per gouge particle " << st.ke
-              << " (below " << rule.kinetic_energy << " wanted)";
-        if (!(rule.accept_stress_at_limit && st.stress_ok)) {
-            std::ostringstream msg;
-            msg << req.label << ": did not settle within " << req.steps
-                << " steps (t = " << sim.time() << "): " << state.str();
-            throw NumericalError(msg.str());
-        }
-        std::cerr << "[warn] " << req.label << ": not settled at the step cap (t = " << sim.time()
-                  << "), accepted on the stress alone (at_limit: accept_stress): " << state.str()
-                  << "\n";
-    }
+    if (req.settle && !summary.settled) report_unsettled(sim, req, settle_state());
     if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
     return summary;
 }

@@ -348,6 +348,29 @@ TEST_F(DemCli, UnsettledAtTheCapFailsUnlessTheStressAloneIsAccepted) {
         << r.out;
 }
 
+// A settle rule is judged on samples. Zero steps take none: the run file of the state as it was,
+// reported not settled, as any zero-step run writes its file; three steps are judged, and fail.
+TEST_F(DemCli, ASettleRuleWithZeroStepsWritesTheFileNotSettled) {
+    const std::string scene = std::string(GOUGE_SOURCE_DIR) + "/campaigns/scenes/smoke.json";
+    const std::string out = (dir / "zero.h5").string();
+    CommandResult r = run_command(dem + " run " + scene + " --steps 0 --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("[warn] " + out + ": zero steps, so not settled (t = 0)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("settled at t="), std::string::npos) << r.out;
+    const CommandResult i = run_command(dem + " inspect " + out);
+    ASSERT_EQ(i.exit_code, 0) << i.out;
+    EXPECT_NE(i.out.find("step 0"), std::string::npos) << i.out;
+    const std::string few = (dir / "few.h5").string();
+    r = run_command(dem + " run " + scene + " --steps 3 --out " + few);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("did not settle within 3 steps (t = 4.5e-05): normal stress"),
+              std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(few));
+}
+
 TEST_F(DemCli, MissingMaterialAndMissingParticleFileAreBadInput) {
     json s = small_scene();
     s["materials"] = json::array();
