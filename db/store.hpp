@@ -1,6 +1,7 @@
 #pragma once
 // The campaign's results store (SQLite, WAL). One writer: only the campaign's scheduler opens it
-// read-write. Every statement of the application lives here; definitions in db/README.md.
+// read-write. Every statement of the application lives here; definitions in
+// docs/reference/database.md.
 
 #include "sqlite.hpp"
 
@@ -38,7 +39,7 @@ struct Measures {
     double friction_drop = 0, friction_drop_start = 0, stress_drop = 0;
     double energy_release = 0, energy_integral = 0;
     double rs_peak = 0, rs_final = 0, rs_ref_peak = 0;
-    // Measures of weakening (schema 2; db/README.md): NaN is stored as NULL.
+    // Measures of weakening (schema 2; docs/reference/database.md): NaN is stored as NULL.
     double extension_end = NAN;         // the run's end: W's end + the extension
     double friction_drop_cycle = NAN;   // max over W of the 3-period mean of mu_ref - mu_pert
     double friction_deficit = NAN;      // mean of mu_ref - mu_pert over the extension

@@ -512,7 +512,7 @@ def fig_energy_vs_stress(c, out, events, pressures, fit):
 
 def fig_clock_advance(out, events):
     """The advance of the next slip after W against the amplitude, per vibration time (coloured
-    by its shear-stress level), with the twins' spread as the chaos band (db/README.md)."""
+    by its shear-stress level), with the twins' spread as the chaos band (docs/reference/database.md)."""
     clock = [e for e in events if finite(e.get("ref_next_slip"))]
     if not clock:
         raise Skip("the reference does not slip again within the horizon after any vibration "
@@ -866,7 +866,7 @@ def _weakening_table(weak):
     h = ['<h3>Weakening thresholds per vibration time</h3>',
          '<p>Noise floor: 3 × the RMS over the twins (amplitude-0 forks nudged by 1e-12 L0) of '
          'each measure against the control; threshold: the smallest A above the floor with every '
-         'larger A above it too. Definitions: <code>db/README.md</code>.</p>',
+         'larger A above it too. Definitions: <code>docs/reference/database.md</code>.</p>',
          '<table><tr><th>σn</th><th>vibration</th><th>t′</th><th>twins</th>'
          '<th>deficit floor</th><th>deficit threshold</th><th>E floor</th>'
          '<th>E threshold</th></tr>']

@@ -1,4 +1,4 @@
-"""The regime of a sheared layer from its mu(t) and K(t): the one definition of a slip.
+"""The regime of a sheared layer from its mu(t) and K(t): slips by the one rule.
 
 A slip is a drop of mu by more than `drop` (0.01) within `within` (0.05 t0) of time: from a
 sample, the samples up to `within` later (with 1e-12 of slack), however many they are. It starts

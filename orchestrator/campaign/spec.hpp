@@ -48,9 +48,9 @@ struct TimesRule {
 // The clock advance at stick-slip (optional): at one pressure, the perturbed runs of these
 // amplitudes and the control's twins continue past the extension until `margin` after the
 // reference's next slip (when it comes within `horizon` of the extension's end), and record when
-// their own next slip came (db/README.md). The control is the reference bit for bit: its advance
-// is 0 without running it longer. `times` of the pressure's picked vibration times are placed
-// where the reference's next slip starts within `horizon` after the extension's end (plan/
+// their own next slip came (docs/reference/database.md). The control is the reference bit for bit:
+// its advance is 0 without running it longer. `times` of the pressure's picked vibration times are
+// placed where the reference's next slip starts within `horizon` after the extension's end (plan/
 // pick_times.hpp), so that the advance is measured at all.
 struct ClockAdvance {
     double pressure_mpa = NAN;       // NaN: off

@@ -1,7 +1,7 @@
 #pragma once
-// The event measures (db/README.md): a perturbed run against its time-aligned reference over the
-// vibration window W. Both series start from the same checkpoint and are sampled at every step
-// inside W, so their samples are paired by step number.
+// The event measures (docs/reference/database.md): a perturbed run against its time-aligned
+// reference over the vibration window W. Both series start from the same checkpoint and are sampled
+// at every step inside W, so their samples are paired by step number.
 //
 //   friction_drop        = max over W of (mu_ref - mu_pert)
 //   friction_drop_start  = mu_pert at the start of W - min over W of mu_pert

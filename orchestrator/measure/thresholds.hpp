@@ -1,8 +1,8 @@
 #pragma once
-// The threshold amplitudes of weakening (db/README.md): per pressure and vibration time,
-// and per pressure over the median of the times, the smallest amplitude whose measure, and that of
-// every larger amplitude, exceeds 3 × the spread of the twins (the chaos floor). Two measures: the
-// persistent friction deficit and the paper's energy release E.
+// The threshold amplitudes of weakening (docs/reference/database.md): per pressure and vibration
+// time, and per pressure over the median of the times, the smallest amplitude whose measure, and
+// that of every larger amplitude, exceeds 3 × the spread of the twins (the chaos floor). Two
+// measures: the persistent friction deficit and the paper's energy release E.
 
 #include "db/store.hpp"
 

@@ -1,7 +1,8 @@
 #pragma once
-// The measures of weakening (db/README.md), as pure functions of sampled series, and the threshold
-// rule. A perturbed run and its control are paired step for step; d(t) is a difference of the
-// two (μ_ref − μ_pert, R_s,pert − R_s,ref), treated as piecewise linear between samples.
+// The measures of weakening (docs/reference/database.md), as pure functions of sampled series, and
+// the threshold rule. A perturbed run and its control are paired step for step; d(t) is a
+// difference of the two (μ_ref − μ_pert, R_s,pert − R_s,ref), treated as piecewise linear between
+// samples.
 //
 //   cycle-averaged drop  = max over centres c in [lo, hi] of mean of d over [c − span/2, c +
 //   span/2]
