@@ -131,7 +131,13 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
     }
     std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f->describe()
               << ")\n";
-    const farm::CampaignTotals o = farm::run_campaign(spec, layout, store, *f, std::cerr);
+    farm::CampaignTotals o;
+    try {  // the farm stops on an error too (MPI workers wait for their stop, threads are joined)
+        o = farm::run_campaign(spec, layout, store, *f, std::cerr);
+    } catch (...) {
+        f->shutdown();
+        throw;
+    }
     f->shutdown();
     if (stop_requested()) {
         std::cerr << "[info] stopped by " << stop_signal_name() << ": " << o.done

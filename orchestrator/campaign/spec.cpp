@@ -235,6 +235,10 @@ void read_times_rule(JsonReader& r, const json& o, const std::string& path, Time
             else
                 rule.listed.push_back(t[k].get<double>());
         }
+        for (const char* key : {"count", "after", "pick"})  // only for times to be picked
+            if (o.contains(key))
+                r.error(path + "/" + key, o.at(key),
+                        "must be absent with \"times\" (listed times are not picked)");
     } else {
         rule.count = static_cast<int>(r.integer(o, path, "count", std::nullopt, 1));
         rule.after = r.number(o, path, "after", 1.0, positive("t0 after the start of shear"));

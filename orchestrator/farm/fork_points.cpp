@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 namespace gouge::farm {
 
@@ -40,13 +42,24 @@ std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps) {
     return jobs;
 }
 
-Series reference_series_past(const Study& study, const std::string& reference, double t) {
+std::optional<Series> checkpoint_series_past(const Study& study, const std::string& reference,
+                                             double t) {
     for (const auto& [time, path] :
          plan::reference_checkpoints(study.spec, study.layout, reference)) {
-        if (time < t - 1e-12) continue;
+        if (time < t - time_tolerance) continue;  // a checkpoint is at or after its last sample
         Series s = read_series(path.string());
-        if (!s.column("time").empty() && s.column("time").back() >= t) return s;
+        if (!s.column("time").empty() && s.column("time").back() >= t - time_tolerance) return s;
     }
+    return std::nullopt;
+}
+
+Series reference_series_past(const Study& study, const std::string& reference, double t) {
+    if (auto s = checkpoint_series_past(study, reference, t)) return *std::move(s);
+    if (!study.done(reference))
+        throw std::runtime_error("reference " + reference +
+                                 " is still running and none of its checkpoints holds a sample "
+                                 "at or after t = " +
+                                 std::to_string(t));
     return read_series(study.layout.absolute(study.row(reference).output));
 }
 

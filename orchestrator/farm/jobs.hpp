@@ -18,6 +18,8 @@ struct ConsolidateJob {
     std::string run;
     double pressure_mpa = 0;
     std::string out;
+
+    bool operator==(const ConsolidateJob&) const = default;
 };
 
 // The reference shear, from the consolidated state (or resumed from one of its checkpoints).
@@ -28,11 +30,15 @@ struct ReferenceJob {
     double until = 0;                   // absolute time the shear ends at
     std::vector<double> checkpoint_at;  // the extra checkpoints for the forks
     std::string out, checkpoint_prefix;
+
+    bool operator==(const ReferenceJob&) const = default;
 };
 
 struct ReferenceCheckpoint {
     std::string path;
     double time = 0;
+
+    bool operator==(const ReferenceCheckpoint&) const = default;
 };
 
 // A fork point: the reference's state at fork_time = t' - fork_lead, advanced from the latest
@@ -45,6 +51,8 @@ struct ForkPointJob {
     std::vector<ReferenceCheckpoint> checkpoints;
     double t_prime = 0, fork_time = 0;
     std::string out;
+
+    bool operator==(const ForkPointJob&) const = default;
 };
 
 // A perturbed run: the fork point with the vibration (amplitude 0: the control, or a twin of it).
@@ -57,6 +65,8 @@ struct PerturbedJob {
     double t_prime = 0;
     int index = 0;
     std::string out;
+
+    bool operator==(const PerturbedJob&) const = default;
 };
 
 // A perturbed run continued past its extension, until `margin` after the reference's next slip
@@ -64,6 +74,8 @@ struct PerturbedJob {
 struct ClockAdvanceJob {
     PerturbedJob perturbed;
     std::optional<double> until;  // none: the reference slips too late, the run ends as usual
+
+    bool operator==(const ClockAdvanceJob&) const = default;
 };
 
 using Job = std::variant<ConsolidateJob, ReferenceJob, ForkPointJob, PerturbedJob, ClockAdvanceJob>;

@@ -40,11 +40,23 @@ void record_progress(Study& study, const json& e) {
         e.contains("checkpoint") ? study.layout.relative(e["checkpoint"]) : "");
 }
 
+// A fork point given up: its perturbed runs cannot start, so they fail with its error (a resume
+// makes them pending again, and the fork point is tried anew).
+void give_up_fork_point(Study& study, const ForkPointJob& fork, const std::string& key,
+                        const std::string& error) {
+    study.fork_failed.insert(key);
+    for (const db::RunRow* r : study.perturbed_runs(fork.reference, fork.index))
+        if (r->state == "pending")
+            study.store.mark_failed(r->id, "fork point " + key + " failed: " + error, false);
+    study.refresh();
+}
+
 void record_failure(Study& study, const Job& job, const std::string& key, const json& e) {
     const bool transient = e.value("transient", false);
     study.log << "[error] " << key << " failed: " << e.value("error", "") << "\n";
-    if (std::holds_alternative<ForkPointJob>(job)) {
-        if (!transient || ++study.fork_attempts[key] >= 2) study.fork_failed.insert(key);
+    if (const auto* fork = std::get_if<ForkPointJob>(&job)) {
+        if (!transient || ++study.fork_attempts[key] >= 2)
+            give_up_fork_point(study, *fork, key, e.value("error", ""));
         return;
     }
     const std::string run = *job_run(job);
@@ -139,22 +151,55 @@ void record_event(Study& study, const json& e) {
     }
 }
 
-CampaignTotals run_campaign(const campaign::Spec& spec, const plan::Layout& layout,
-                            db::Store& store, Farm& farm, std::ostream& log) {
-    Study study(spec, layout, store, log);
-    ProgressLine progress(study);
+namespace {
+
+// After an error in the scheduler: asks the jobs in flight to stop and waits for them (recording
+// how each ended: back to pending if stopped), so the error reaches the caller now, not when the
+// longest run ends. A run whose end cannot be recorded stays `running` (a resume restarts it).
+void stop_in_flight(Study& study, Farm& farm) {
+    if (!stop_requested()) request_stop(SIGTERM);
+    farm.interrupt();
+    while (!study.in_flight.empty())
+        for (const json& e : farm.events(1.0)) {
+            if (e.value("event", "") == "progress") continue;
+            try {
+                record_event(study, e);
+            } catch (const std::exception& again) {
+                study.in_flight.erase(e.value("key", ""));
+                study.log << "[error] " << again.what() << "\n";
+            }
+        }
+}
+
+void schedule(Study& study, Farm& farm, ProgressLine& progress) {
     bool interrupted = false;
     while (true) {
         if (!stop_requested()) {
             submit_ready_jobs(study, farm);
         } else if (!interrupted) {  // a stop signal: the runs in flight stop between steps
             interrupted = true;
-            log << "[info] stopping: " << study.in_flight.size() << " run(s) in flight\n";
+            study.log << "[info] stopping: " << study.in_flight.size() << " run(s) in flight\n";
             farm.interrupt();
         }
         if (study.in_flight.empty()) break;
         for (const json& e : farm.events(1.0)) record_event(study, e);
         progress.print(false);
+    }
+}
+
+}  // namespace
+
+CampaignTotals run_campaign(const campaign::Spec& spec, const plan::Layout& layout,
+                            db::Store& store, Farm& farm, std::ostream& log) {
+    Study study(spec, layout, store, log);
+    ProgressLine progress(study);
+    try {
+        schedule(study, farm, progress);
+    } catch (const std::exception& e) {
+        log << "[error] " << e.what() << "; stopping the " << study.in_flight.size()
+            << " run(s) in flight\n";
+        stop_in_flight(study, farm);
+        throw;
     }
     study.refresh();
     progress.print(true);

@@ -8,7 +8,7 @@
 //   reference       once consolidated -> a job (resuming from its latest checkpoint)
 //   vibration times listed: once consolidated; picked: once the reference is done (or, with
 //                   "pick": "online", from each new checkpoint of the running reference)
-//   fork points     once the reference has written a checkpoint past t' (or is done)
+//   fork points     once a reference checkpoint holds a sample at or past t' (or it is done)
 //   perturbed runs  once their fork point exists, the control first, then the others (measured
 //                   against it); a clock-advance run once the reference is done
 
@@ -28,10 +28,18 @@ std::vector<Job> reference_jobs(const Study& study, const PressureStages& ps);
 // Fixes the pressure's vibration times once they can be (records t' on its perturbed rows), and
 // deletes the fork checkpoints no fork starts from once the reference is done.
 void settle_vibration_times(Study& study, PressureStages& ps);
-// Whether the reference has run past time t (done, or a checkpoint at or after t on disk).
+// Times closer than this are the same time (a checkpoint's or a sample's against t).
+inline constexpr double time_tolerance = 1e-12;
+// The series of the reference's first checkpoint whose last sample is at or after t (within
+// time_tolerance); none while no checkpoint on disk holds one. A checkpoint can be written up to
+// sample_every - 1 steps after its last sample, so its own time is not enough.
+std::optional<Series> checkpoint_series_past(const Study& study, const std::string& reference,
+                                             double t);
+// Whether the reference has run past time t: done, or checkpoint_series_past finds a series.
 bool reference_reached(const Study& study, const PressureStages& ps, double t);
-// The reference's series up to a sample at or after t: from its first checkpoint that holds one,
-// else its run file. Each is a prefix of the finished run's series, bit for bit.
+// The reference's series up to a sample at or after t: checkpoint_series_past's, else (only once
+// the reference is done) its run file's; throws while the reference runs and no checkpoint holds
+// one. Each is a prefix of the finished run's series, bit for bit.
 Series reference_series_past(const Study& study, const std::string& reference, double t);
 
 std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps);

@@ -114,8 +114,7 @@ void settle_vibration_times(Study& study, PressureStages& ps) {
 
 bool reference_reached(const Study& study, const PressureStages& ps, double t) {
     if (study.done(ps.reference)) return true;
-    const auto cps = plan::reference_checkpoints(study.spec, study.layout, ps.reference);
-    return !cps.empty() && cps.rbegin()->first >= t - 1e-12;
+    return checkpoint_series_past(study, ps.reference, t).has_value();
 }
 
 void prune_fork_checkpoints(const Study& study, const PressureStages& ps) {

@@ -580,17 +580,27 @@ void expect_the_same_tables(const SideBySide& s) {
 // Forks start while the reference still runs: with a listed time, the fork point is made once
 // the reference has written a checkpoint past it, so beside a long reference the first control
 // is done before the reference is. The tables are those of one job at a time (no early fork).
-TEST_F(Campaign, ForksOfListedTimesStartWhileTheReferenceRunsWithTheTablesOfOneJob) {
-    const SideBySide s = run_side_by_side(*root / "early_forks", {{"times", {0.35}}});
+// The first control of the folder finished before its reference did (a fork beside it).
+void expect_a_control_done_before_the_reference(const fs::path& dir) {
     const CommandResult q =
-        run_command(bin + " query " + s.two_jobs.string() +
+        run_command(bin + " query " + dir.string() +
                     " --sql \"SELECT kind, finished FROM runs WHERE kind = 'reference' OR "
                     "(amplitude = 0 AND twin IS NULL)\" --format json");
     ASSERT_EQ(q.exit_code, 0) << q.out;
-    double reference = NAN, control = NAN;
-    for (const json& row : json::parse(q.out))
-        (row["kind"] == "reference" ? reference : control) = row["finished"].get<double>();
+    double reference = NAN, control = INFINITY;
+    for (const json& row : json::parse(q.out)) {
+        const double finished = row["finished"].get<double>();
+        if (row["kind"] == "reference")
+            reference = finished;
+        else
+            control = std::min(control, finished);
+    }
     EXPECT_LT(control, reference) << q.out;
+}
+
+TEST_F(Campaign, ForksOfListedTimesStartWhileTheReferenceRunsWithTheTablesOfOneJob) {
+    const SideBySide s = run_side_by_side(*root / "early_forks", {{"times", {0.35}}});
+    expect_a_control_done_before_the_reference(s.two_jobs);
     expect_the_same_tables(s);
 }
 
@@ -601,6 +611,7 @@ TEST_F(Campaign, TimesPickedOnlineGiveTheTablesOfOneJob) {
         run_side_by_side(*root / "online_picks",
                          {{"times", nullptr}, {"count", 2}, {"after", 0.1}, {"pick", "online"}});
     EXPECT_NE(s.log.find("vibration time 1 of 2 picked online"), std::string::npos) << s.log;
+    expect_a_control_done_before_the_reference(s.two_jobs);
     expect_the_same_tables(s);
 }
 

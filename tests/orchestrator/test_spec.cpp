@@ -173,4 +173,25 @@ TEST(CampaignBase, ABadBaseIsRefusedWithFileKeyAndExpectation) {
     fs::remove_all(dir);
 }
 
+// Listed times are not picked: a picking key beside them is refused (it was once ignored).
+TEST(CampaignBase, PickingKeysBesideListedTimesAreRefused) {
+    const fs::path dir = scratch_dir("listed_times");
+    const fs::path file = dir / "v.json";
+    for (const json& extra : {json{{"pick", "online"}}, json{{"count", 2}}, json{{"after", 0.1}}}) {
+        json times = {{"times", {0.35, 0.5}}};
+        times.update(extra);
+        write_text(file, json{{"base", smoke}, {"vibration_times", times}}.dump());
+        const std::string key = extra.begin().key();
+        EXPECT_NE(refusal(file).find(file.string() + ": /vibration_times/" + key + " = " +
+                                     extra.begin()->dump() +
+                                     ": must be absent with \"times\" (listed times are not "
+                                     "picked)"),
+                  std::string::npos)
+            << refusal(file);
+    }
+    write_text(file, json{{"base", smoke}, {"vibration_times", {{"times", {0.35, 0.5}}}}}.dump());
+    EXPECT_EQ(refusal(file), "");
+    fs::remove_all(dir);
+}
+
 }  // namespace

@@ -4,15 +4,20 @@
 
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
+#include "core/stop.hpp"
 #include "db/store.hpp"
 #include "farm/jobs.hpp"
 #include "farm/scheduler.hpp"
 #include "farm/stages.hpp"
 #include "farm/study.hpp"
+#include "io/run_file.hpp"
+#include "observe/observables.hpp"
 #include "plan/plan.hpp"
+#include "support/systems.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -53,13 +58,30 @@ protected:
                          {{"time_end", time_end}}, std::nullopt);
         study->refresh();
     }
-    // An (empty) reference checkpoint at time t: the stages only look at its name.
-    void checkpoint_at(double t) {
+    // A reference checkpoint at time t (its name) whose series has samples at `samples` (default:
+    // one at t), each with mu = 10 t and shear stress = 100 t; a tiny packing as its state.
+    void checkpoint_at(double t, std::vector<double> samples = {}) {
+        if (samples.empty()) samples = {t};
         fs::create_directories(layout.run_dir(pressure().reference));
         char name[32];
         std::snprintf(name, sizeof name, "/cp_%012lld.h5",
                       static_cast<long long>(std::llround(t / plan::time_step(spec))));
-        std::ofstream(layout.run_dir(pressure().reference) + name) << "";
+        Simulation sim = test::sheared_packing(4, 2);
+        sim.prepare();
+        sim.series = Series(observable_names());
+        const auto column = [&](const std::string& n) {
+            return std::find(sim.series.names.begin(), sim.series.names.end(), n) -
+                   sim.series.names.begin();
+        };
+        for (double time : samples) {
+            std::vector<double> row(sim.series.names.size(), 0.0);
+            row[column("time")] = time;
+            row[column("mu")] = 10 * time;
+            row[column("shear_stress")] = 100 * time;
+            sim.series.append(row);
+        }
+        write_run_file(layout.run_dir(pressure().reference) + name, sim, nlohmann::json::object(),
+                       current_provenance({}));
     }
     fs::path dir;
     campaign::Spec spec;
@@ -181,6 +203,102 @@ TEST_F(Stages, TheSchedulerFillsTheFarmsSlotsInTheOrderOfTheStageGraph) {
     EXPECT_EQ(totals.not_run, static_cast<int>(study->rows.size()) - 1);
 }
 
+// A checkpoint is written up to sample_every - 1 steps after its last sample: one past t' whose
+// last sample is before t' does not make the fork point (its mu would be read from a run file
+// the running reference has not written).
+TEST_F(Stages, AForkPointWaitsForACheckpointWithASampleAtOrPastItsTime) {
+    finish(pressure().consolidate, shear_start);
+    farm::settle_vibration_times(*study, pressure());
+    store->mark_running(pressure().reference);
+    study->refresh();
+    const double t = pressure().t_prime[0];
+    checkpoint_at(t + 0.01, {t - 0.08, t - 0.02});  // after t', its last sample before
+    EXPECT_FALSE(farm::reference_reached(*study, pressure(), t));
+    EXPECT_TRUE(farm::fork_point_jobs(*study, pressure()).empty());
+    EXPECT_THROW(farm::reference_series_past(*study, pressure().reference, t), std::runtime_error);
+    checkpoint_at(t + 0.04, {t - 0.08, t - 0.02, t + 0.04});  // a sample past t'
+    EXPECT_TRUE(farm::reference_reached(*study, pressure(), t));
+    const auto jobs = farm::fork_point_jobs(*study, pressure());
+    ASSERT_EQ(jobs.size(), 1u);
+    const db::ForkPoint f = farm::fork_point_of(*study, std::get<farm::ForkPointJob>(jobs[0]));
+    EXPECT_DOUBLE_EQ(f.mu, 10 * (t - 0.02));  // the sample nearest t'
+    EXPECT_DOUBLE_EQ(f.shear_stress, 100 * (t - 0.02));
+    const double dt = plan::time_step(spec);
+    const double later = static_cast<double>(std::llround((t + 0.1) / dt)) * dt;
+    checkpoint_at(later, {later});
+    EXPECT_TRUE(farm::reference_reached(*study, pressure(), later + 1e-13));  // within 1e-12
+    EXPECT_FALSE(farm::reference_reached(*study, pressure(), later + 1e-9));
+}
+
+// A fork point given up fails its perturbed runs with its error (so the store shows why they did
+// not run); a resume makes them pending again.
+TEST_F(Stages, AForkPointGivenUpFailsItsPerturbedRunsWithItsError) {
+    finish(pressure().consolidate, shear_start);
+    farm::settle_vibration_times(*study, pressure());
+    farm::ForkPointJob fork;
+    fork.reference = pressure().reference;
+    fork.index = 0;
+    nlohmann::json failed = farm::to_json(fork);
+    failed["key"] = farm::job_key(fork);
+    failed["event"] = "failed";
+    failed["error"] = "cp.h5: checksum mismatch";
+    failed["transient"] = true;
+    farm::record_event(*study, failed);  // a transient error is tried once more
+    for (const db::RunRow* r : study->perturbed_runs(fork.reference, 0))
+        EXPECT_EQ(r->state, "pending");
+    farm::record_event(*study, failed);
+    const auto given_up = study->perturbed_runs(fork.reference, 0);
+    ASSERT_FALSE(given_up.empty());
+    for (const db::RunRow* r : given_up) {
+        EXPECT_EQ(r->state, "failed");
+        EXPECT_EQ(r->error,
+                  "fork point " + farm::job_key(fork) + " failed: cp.h5: checksum mismatch");
+    }
+    for (const db::RunRow* r : study->perturbed_runs(fork.reference, 1))
+        EXPECT_EQ(r->state, "pending");
+    EXPECT_EQ(farm::tally(*study).failed, static_cast<int>(given_up.size()));
+    EXPECT_EQ(store->retry_failed(), static_cast<int>(given_up.size()));  // what resume does
+    study->refresh();
+    for (const db::RunRow* r : study->perturbed_runs(fork.reference, 0))
+        EXPECT_EQ(r->state, "pending");
+}
+
+// An error in the scheduler stops the jobs in flight and waits for them before it reaches the
+// caller (else the caller would wait for the longest run to end), their runs back to pending.
+TEST_F(Stages, AnErrorInTheSchedulerStopsTheJobsInFlightFirst) {
+    struct FailingFarm : farm::Farm {
+        std::vector<nlohmann::json> submitted;
+        bool interrupted = false;
+        int slots() const override { return 2; }
+        int busy() const override { return static_cast<int>(submitted.size()); }
+        void submit(const nlohmann::json& job) override { submitted.push_back(job); }
+        std::vector<nlohmann::json> events(double) override {
+            nlohmann::json e = submitted.back();
+            if (e["kind"] == "consolidate") {
+                e["event"] = "done";
+                e["time_end"] = shear_start;
+            } else if (interrupted) {
+                e["event"] = "interrupted";
+            } else {  // the reference runs; an event the scheduler cannot read
+                return {{{"event", "done"}, {"key", "x"}, {"kind", "bake"}}};
+            }
+            return {e};
+        }
+        void interrupt() override { interrupted = true; }
+        void shutdown() override {}
+        std::string describe() const override { return "failing"; }
+    } farm;
+    EXPECT_THROW(farm::run_campaign(spec, layout, *store, farm, log), ConfigError);
+    const bool stopped = stop_requested();
+    request_stop(0);
+    EXPECT_TRUE(stopped);
+    EXPECT_TRUE(farm.interrupted);
+    ASSERT_EQ(farm.submitted.size(), 2u);
+    EXPECT_EQ(farm.submitted[1]["kind"], "reference");
+    EXPECT_EQ(store->run(pressure().reference)->state, "pending");
+    EXPECT_NE(log.str().find("stopping the 1 run(s) in flight"), std::string::npos) << log.str();
+}
+
 // "pick": "online" is read, gives its runs ids of their own (the default's stay), and anything
 // else is refused naming its JSON pointer; the clock advance's times need the finished reference.
 TEST(OnlinePicks, TheModeIsReadAndOnlyItsRunsGetOtherIds) {
@@ -222,7 +340,7 @@ TEST(OnlinePicks, TheModeIsReadAndOnlyItsRunsGetOtherIds) {
 }
 
 TEST(Jobs, EveryKindSurvivesItsTripThroughJson) {
-    const farm::PerturbedJob p{"run3", 40, "fork.h5", 1e-4, 1, 2.5, 1, "p.h5"};
+    const farm::PerturbedJob p{"run3", 40, "fork.h5", 1e-4, 1, 2.5, 2, "p.h5"};
     const std::vector<farm::Job> jobs = {
         farm::ConsolidateJob{"run1", 4, "c.h5"},
         farm::ReferenceJob{"run2", 4, "c.h5", "cp.h5", 21.5, {1.0, 2.0}, "r.h5", "cp"},
@@ -230,10 +348,9 @@ TEST(Jobs, EveryKindSurvivesItsTripThroughJson) {
         p,
         farm::ClockAdvanceJob{p, 3.2},
         farm::ClockAdvanceJob{p, std::nullopt}};
-    for (const farm::Job& job : jobs) {
+    for (const farm::Job& job : jobs) {  // every field differs from its default
         const nlohmann::json j = farm::to_json(job);
-        EXPECT_EQ(farm::to_json(farm::job_from_json(j)), j);
-        EXPECT_EQ(farm::job_from_json(j).index(), job.index());
+        EXPECT_TRUE(farm::job_from_json(j) == job) << j.dump();
     }
     EXPECT_EQ(farm::job_key(jobs[0]), "run1");
     EXPECT_FALSE(farm::job_run(jobs[2]));
