@@ -8,7 +8,14 @@ endif()
 option(GOUGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GOUGE_WERROR "Treat warnings as errors" ON)
 option(GOUGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
-option(GOUGE_NATIVE "Compile for this machine's vector units (-march=native)" ON)
+# The target instruction set: -march=GOUGE_ARCH. "native" (this machine's vector units) by
+# default; "x86-64-v3" (AVX2, no AVX-512) for a binary that valgrind can run (bench/instruction_count)
+# or that moves between machines; empty for the compiler's default.
+set(GOUGE_ARCH "native" CACHE STRING "-march= value: native, x86-64-v3, ..., or empty for none")
+if(DEFINED GOUGE_NATIVE AND NOT GOUGE_NATIVE)  # the former switch: OFF meant no -march at all
+    message(DEPRECATION "GOUGE_NATIVE=OFF is now spelled -DGOUGE_ARCH= (empty)")
+    set(GOUGE_ARCH "" CACHE STRING "-march= value" FORCE)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -62,8 +69,8 @@ add_compile_options(-ffp-contract=off)
 add_compile_options(-fno-math-errno -fno-trapping-math)
 # The SIMD pair loop is much wider with AVX2 / AVX-512. Vector and scalar lanes compute the same
 # IEEE operations, so results are the same bits at any width; only speed changes.
-if(GOUGE_NATIVE)
-    add_compile_options(-march=native)
+if(GOUGE_ARCH)
+    add_compile_options(-march=${GOUGE_ARCH})
 endif()
 
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
