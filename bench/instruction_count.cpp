@@ -11,8 +11,9 @@
 //   campaigns/scenes/shear_40MPa.json for --warmup steps on one thread, written as CHECKPOINT.
 // stats: the steps from CHECKPOINT, and per step on average the pairs in the list, the touching
 //   ones (the pair loop's own distance test) and the list rebuilds, as one line of key=value.
-// step: the same steps, in counted_steps() only. Both run one thread and take no sample (the
-//   observables are not the step loop), so the two agree step for step.
+// step: the same steps, in counted_steps() only. Both run one thread, take no sample (the
+//   observables are not the step loop) and run one step before the counted ones (the first step
+//   after a restore sizes the workspace), so the two agree step for step.
 
 #include "engine/simulation.hpp"
 #include "io/drive_reader.hpp"
@@ -110,6 +111,9 @@ long touching_pairs(const Simulation& sim) {
 int run(const Options& o) {
     Simulation sim = read_run_file(o.checkpoint).sim;
     sim.sample_every = std::numeric_limits<std::int64_t>::max();
+    // The first step after a restore sizes the force workspace and, every pair's last state
+    // being unknown, zeroes the history of every open pair: not a step like the others.
+    sim.advance(1);
     if (o.command == "step") {
         counted_steps(sim, o.steps);
         std::printf("particles=%ld steps=%lld\n", static_cast<long>(sim.p.size()),
