@@ -10,6 +10,7 @@ add_library(gouge_orchestrator STATIC
     measure/thresholds.cpp
     measure/compare.cpp
     measure/slips.cpp
+    measure/regime_class.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp
