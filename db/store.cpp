@@ -108,12 +108,16 @@ std::optional<std::string> Store::campaign_hash() {
 
 void Store::add_run(int campaign_id, const RunRow& r) {
     Statement s(c_, "INSERT OR IGNORE INTO runs (id, campaign_id, kind, pressure_mpa, "
-                    "vibration_index, t_prime, amplitude, parent, params_json, twin) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                    "vibration_index, t_prime, amplitude, parent, params_json, twin, velocity) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind_all({r.id, static_cast<std::int64_t>(campaign_id), r.kind, r.pressure_mpa,
                 opt(r.vibration_index), opt(r.t_prime), opt(r.amplitude), opt(r.parent),
-                r.params_json, opt(r.twin)})
+                r.params_json, opt(r.twin), opt(r.velocity)})
         .run();
+    if (r.velocity) {  // a row of an older schema whose parameters did not name the speed
+        Statement v(c_, "UPDATE runs SET velocity = ? WHERE id = ? AND velocity IS NULL");
+        v.bind_all({*r.velocity, r.id}).run();
+    }
 }
 
 namespace {
@@ -137,11 +141,13 @@ RunRow read_run(Statement& s) {
     r.particles = s.integer(15);
     r.params_json = s.text(16);
     if (!s.is_null(17)) r.twin = static_cast<int>(s.integer(17));
+    if (!s.is_null(18)) r.velocity = s.real(18);
     return r;
 }
 const char* run_columns =
     "SELECT id, kind, pressure_mpa, vibration_index, t_prime, amplitude, parent, state, attempts, "
-    "error, output, checkpoint, progress, seconds, steps, particles, params_json, twin FROM runs ";
+    "error, output, checkpoint, progress, seconds, steps, particles, params_json, twin, velocity "
+    "FROM runs ";
 }  // namespace
 
 std::vector<RunRow> Store::runs() {
@@ -191,8 +197,9 @@ void Store::set_progress(const std::string& id, const Progress& progress,
 
 void Store::mark_done(const std::string& id, const std::string& output, double seconds,
                       std::int64_t steps, std::int64_t particles, const nlohmann::json& prov,
-                      const std::optional<Measures>& m) {
+                      const std::optional<Measures>& m, const std::optional<Regime>& regime) {
     Transaction t(c_);
+    if (regime) set_regime(*regime);
     if (m) {
         Statement s(c_, "INSERT OR REPLACE INTO measures (run_id, window_begin, window_end, "
                         "mu_start, friction_drop, friction_drop_start, stress_drop, "
@@ -229,6 +236,28 @@ void Store::mark_done(const std::string& id, const std::string& output, double s
                     "WHERE id = ?");
     s.bind_all({output, seconds, steps, particles, prov.dump(), now(), id}).run();
     t.commit();
+}
+
+void Store::set_regime(const Regime& g) {
+    Statement s(c_, "INSERT OR REPLACE INTO regimes (reference_id, drive_distance, window_begin, "
+                    "window_end, slips, slip_rate, slip_rate_se, k_jump, k_jump_log_se, mu_p5, "
+                    "mu_p50, mu_p95, mu_spread_se, sigma_p5_mpa, sigma_p95_mpa, class, "
+                    "borderline, borderline_rules) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    s.bind_all({g.reference_id, g.drive_distance, g.window_begin, g.window_end,
+                static_cast<std::int64_t>(g.slips), g.slip_rate, g.slip_rate_se, finite(g.k_jump),
+                finite(g.k_jump_log_se), g.mu_p5, g.mu_p50, g.mu_p95, g.mu_spread_se,
+                g.sigma_p5_mpa, g.sigma_p95_mpa, g.regime_class,
+                static_cast<std::int64_t>(g.borderline ? 1 : 0),
+                g.borderline_rules.empty() ? Value(nullptr) : Value(g.borderline_rules)})
+        .run();
+}
+
+std::vector<std::string> Store::references_with_regime() {
+    Statement s(c_, "SELECT reference_id FROM regimes ORDER BY reference_id");
+    std::vector<std::string> out;
+    while (s.step()) out.push_back(s.text(0));
+    return out;
 }
 
 void Store::mark_failed(const std::string& id, const std::string& error, bool retry) {
@@ -356,6 +385,18 @@ Table query_clock_advance(Connection& c, std::optional<double> pressure) {
                                       "f.shear_stress, r.amplitude, r.twin, m.next_slip, "
                                       "m.ref_next_slip, m.clock_advance",
                                       "AND r.params_json LIKE '%\"clock_advance\"%'", pressure);
+}
+
+Table query_regimes(Connection& c, std::optional<double> pressure) {
+    Statement s(c, "SELECT r.pressure_mpa, r.velocity, g.drive_distance, g.slips, g.slip_rate, "
+                   "g.slip_rate_se, g.k_jump, g.k_jump_log_se, g.mu_p5, g.mu_p50, g.mu_p95, "
+                   "g.mu_spread_se, g.sigma_p5_mpa, g.sigma_p95_mpa, g.class, g.borderline, "
+                   "g.borderline_rules, substr(r.id, 1, 12) AS reference "
+                   "FROM regimes g JOIN runs r ON r.id = g.reference_id "
+                   "WHERE (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+                   "ORDER BY r.pressure_mpa, r.velocity");
+    s.bind(1, pressure ? Value(*pressure) : Value(nullptr));
+    return collect(s);
 }
 
 Table query_runs(Connection& c) {

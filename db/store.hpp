@@ -20,7 +20,8 @@ struct RunRow {
     std::optional<int> vibration_index;
     std::optional<double> t_prime, amplitude;
     std::optional<std::string> parent;
-    std::optional<int> twin;  // perturbed, amplitude 0: the k-th twin of the control (1..)
+    std::optional<int> twin;         // perturbed, amplitude 0: the k-th twin of the control (1..)
+    std::optional<double> velocity;  // reference: its driving speed V (schema 4)
     std::string state = "pending";
     int attempts = 0;
     std::string error, output, checkpoint;
@@ -50,6 +51,21 @@ struct Measures {
     double next_slip = NAN;      // start of this run's first slip after W (W's end on)
     double ref_next_slip = NAN;  // the same in the reference
     double clock_advance = NAN;  // ref_next_slip - next_slip
+};
+
+// The regime of a finished reference (schema 4; orchestrator/measure/regime_class.hpp). NaN is
+// stored as NULL.
+struct Regime {
+    std::string reference_id;
+    double drive_distance = 0, window_begin = 0, window_end = 0;
+    int slips = 0;
+    double slip_rate = 0, slip_rate_se = 0;
+    double k_jump = NAN, k_jump_log_se = NAN;
+    double mu_p5 = 0, mu_p50 = 0, mu_p95 = 0, mu_spread_se = 0;
+    double sigma_p5_mpa = 0, sigma_p95_mpa = 0;
+    std::string regime_class;  // stick-slip, steady sliding, transitional
+    bool borderline = false;
+    std::string borderline_rules;
 };
 
 struct ForkPoint {
@@ -84,10 +100,15 @@ public:
     // count (the rate `campaign status` reports), with its latest checkpoint when it made one.
     void set_progress(const std::string& id, const Progress& progress,
                       const std::string& checkpoint);
-    // Marks done; with measures, both in one transaction.
+    // Marks done; with measures (a perturbed run) or a regime (a reference), in one transaction.
     void mark_done(const std::string& id, const std::string& output, double seconds,
                    std::int64_t steps, std::int64_t particles, const nlohmann::json& provenance,
-                   const std::optional<Measures>& m);
+                   const std::optional<Measures>& m,
+                   const std::optional<Regime>& regime = std::nullopt);
+    // The regime of a reference done before it was recorded (a folder of an older schema).
+    void set_regime(const Regime& regime);
+    // The references that have a regime row.
+    std::vector<std::string> references_with_regime();
     void mark_failed(const std::string& id, const std::string& error, bool retry);
     void mark_pending(const std::string& id);  // stopped by a signal: to be run again
     void reset_interrupted();  // 'running' rows of a dead process go back to 'pending'
@@ -124,6 +145,9 @@ Table query_weakening(Connection& c, std::optional<double> pressure);
 // Per run continued until the next slip (clock_advance): pressure, time, shear stress, amplitude,
 // twin, next_slip, ref_next_slip, clock_advance.
 Table query_clock_advance(Connection& c, std::optional<double> pressure);
+// Per reference with a regime: pressure, velocity, drive distance, slips, slip rate and its error,
+// K jump, mu p5/p50/p95, sigma_n p5/p95, class, borderline (docs/regime-map/README.md).
+Table query_regimes(Connection& c, std::optional<double> pressure);
 Table query_runs(Connection& c);
 Table query_sql(Connection& c, const std::string& sql);
 
