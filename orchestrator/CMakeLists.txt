@@ -2,6 +2,7 @@
 add_library(gouge_orchestrator STATIC
     campaign/spec.cpp
     plan/plan.cpp
+    plan/shear_cells.cpp
     plan/pick_times.cpp
     plan/remaining.cpp
     plan/preflight.cpp
@@ -17,6 +18,7 @@ add_library(gouge_orchestrator STATIC
     farm/jobs.cpp
     farm/study.cpp
     farm/run_stages.cpp
+    farm/regime_stage.cpp
     farm/vibration_times.cpp
     farm/fork_points.cpp
     farm/perturbed_stage.cpp

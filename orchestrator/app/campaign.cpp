@@ -260,10 +260,12 @@ int print_query(const std::string& dir, const std::string& what, std::optional<d
         t = db::query_runs(c);
     else if (what == "clock-advance")
         t = db::query_clock_advance(c, pressure);
+    else if (what == "regimes")
+        t = db::query_regimes(c, pressure);
     else
-        throw ConfigError(
-            "campaign query: unknown table '" + what +
-            "' (expected friction-drops, energies, thresholds, clock-advance, runs, or --sql)");
+        throw ConfigError("campaign query: unknown table '" + what +
+                          "' (expected friction-drops, energies, thresholds, clock-advance, "
+                          "regimes, runs, or --sql)");
     std::cout << db::format_table(t, format);
     return 0;
 }
@@ -315,7 +317,8 @@ void add_reading_commands(CLI::App& app, CommandLine& cl) {
     cl.query = app.add_subcommand("query", "tables from the results database");
     cl.query->add_option("dir", cl.dir, "campaign folder")->required();
     cl.query->add_option("table", cl.what,
-                         "friction-drops (default), energies, thresholds, clock-advance, runs");
+                         "friction-drops (default), energies, thresholds, clock-advance, regimes, "
+                         "runs");
     cl.query->add_option("--pressure", cl.pressure, "only this confining pressure (MPa)");
     cl.query->add_option("--format", cl.format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));

@@ -170,17 +170,70 @@ void read_consolidation(JsonReader& r, const json& doc, Consolidation& x) {
     if (c.contains("materials")) x.materials = c.at("materials");
 }
 
+// shear.velocities: several speeds, each > 0, kept ascending and distinct; `velocity` is the
+// first (an alternative to `velocity`).
+void read_velocities(JsonReader& r, const json& sh, Shear& x) {
+    if (!sh.contains("velocities")) return;
+    const json& v = sh.at("velocities");
+    if (sh.contains("velocity"))
+        r.error("/shear/velocities", v, "must be absent with /shear/velocity (give one of them)");
+    if (!v.is_array() || v.empty())
+        r.error("/shear/velocities", v, "must be a non-empty list of speeds > 0 (L0/t0)");
+    for (size_t k = 0; v.is_array() && k < v.size(); ++k) {
+        if (!v[k].is_number() || !(v[k].get<double>() > 0))
+            r.error("/shear/velocities/" + std::to_string(k), v[k], "must be > 0 (L0/t0)");
+        else if (std::find(x.velocities.begin(), x.velocities.end(), v[k].get<double>()) !=
+                 x.velocities.end())
+            r.error("/shear/velocities/" + std::to_string(k), v[k],
+                    "must differ from the other speeds");
+        else
+            x.velocities.push_back(v[k].get<double>());
+    }
+    std::sort(x.velocities.begin(), x.velocities.end());
+    if (!x.velocities.empty()) x.velocity = x.velocities.front();
+}
+
+// shear.drive_distance (an alternative to duration) and shear.servo_gain: a number for every
+// reference, or "auto", the rule of plan/shear_cells.hpp per pressure and speed (the default with
+// velocities), with an optional cap servo_gain_max.
+void read_distance_and_gain(JsonReader& r, const json& sh, Shear& x) {
+    if (sh.contains("drive_distance")) {
+        if (sh.contains("duration"))
+            r.error("/shear/drive_distance", sh.at("drive_distance"),
+                    "must be absent with /shear/duration (give one of them: the duration of a "
+                    "speed V is drive_distance / V)");
+        x.drive_distance =
+            r.number(sh, "/shear", "drive_distance", std::nullopt, positive("L0 of drive"));
+        if (x.drive_distance > 0) x.duration = x.drive_distance / x.velocity;
+    }
+    const json gain = sh.value("servo_gain", json());
+    x.servo_gain_per_cell = gain == "auto" || (gain.is_null() && !x.velocities.empty());
+    if (gain.is_string() && gain != "auto")
+        r.error("/shear/servo_gain", gain,
+                "must be a gain > 0 (L0/(t0 force)) or \"auto\" (per pressure and speed)");
+    else if (!x.servo_gain_per_cell)
+        x.servo_gain = r.number(sh, "/shear", "servo_gain", x.servo_gain, positive());
+    if (sh.contains("servo_gain_max")) {
+        x.servo_gain_max = r.number(sh, "/shear", "servo_gain_max", std::nullopt, positive());
+        if (!x.servo_gain_per_cell)
+            r.error("/shear/servo_gain_max", sh.at("servo_gain_max"),
+                    "caps the gains of \"servo_gain\": \"auto\" only (absent with a given gain)");
+    }
+}
+
 void read_shear(JsonReader& r, const json& doc, Shear& x) {
     const json sh = doc.value("shear", json::object());
     if (!r.object(sh, "/shear",
-                  {"velocity", "ramp_time", "duration", "damping", "servo_gain", "max_speed",
-                   "checkpoint_every", "fork_checkpoint_every", "sample_every", "materials"}))
+                  {"velocity", "velocities", "ramp_time", "duration", "drive_distance", "damping",
+                   "servo_gain", "servo_gain_max", "max_speed", "checkpoint_every",
+                   "fork_checkpoint_every", "sample_every", "materials"}))
         return;
     x.velocity = r.number(sh, "/shear", "velocity", x.velocity, positive("L0/t0"));
+    read_velocities(r, sh, x);
     x.ramp_time = r.number(sh, "/shear", "ramp_time", x.ramp_time, non_negative("t0"));
     x.duration = r.number(sh, "/shear", "duration", x.duration, positive("t0"));
+    read_distance_and_gain(r, sh, x);
     x.damping = r.number(sh, "/shear", "damping", x.damping, non_negative("1/t0"));
-    x.servo_gain = r.number(sh, "/shear", "servo_gain", x.servo_gain, positive());
     x.max_speed = r.number(sh, "/shear", "max_speed", x.max_speed, positive("L0/t0"));
     x.checkpoint_every =
         r.number(sh, "/shear", "checkpoint_every", x.checkpoint_every, positive("t0"));
@@ -208,7 +261,9 @@ void read_vibration(JsonReader& r, const json& doc, VibrationSpec& x) {
 void read_amplitudes(JsonReader& r, const json& doc, Spec& s) {
     const json amps = doc.value("amplitudes", json());
     if (!amps.is_array() || amps.empty())
-        r.error("/amplitudes", amps, "must be a non-empty list of amplitudes >= 0 (L0)");
+        r.error("/amplitudes", amps,
+                "must be a non-empty list of amplitudes >= 0 (L0) (or absent with "
+                "vibration_times: a study of references only)");
     for (size_t k = 0; amps.is_array() && k < amps.size(); ++k) {
         const json& a = amps[k];
         if (!a.is_number() || a.get<double>() < 0 || a.get<double>() > 1.0)
@@ -296,14 +351,13 @@ void read_vibration_times(JsonReader& r, const json& doc, Spec& s) {
                             std::to_string(s.shear.duration - 0.1) + "]");
 }
 
-// Twins, the extension past the window, threads.
+// Twins, the extension past the window.
 void read_controls(JsonReader& r, const json& doc, Spec& s) {
     s.twins = static_cast<int>(r.integer(doc, "", "twins", 0, 0));
     if (s.twins > 10)
         r.error("/twins", doc.value("twins", json()), "must be an integer in [0, 10]");
     s.twin_nudge = r.number(doc, "", "twin_nudge", s.twin_nudge, in_range(1e-15, 1e-6, "L0"));
     s.extension = r.number(doc, "", "extension", s.extension, non_negative("t0"));
-    s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));
 }
 
 void read_clock_advance(JsonReader& r, const json& doc, Spec& s) {
@@ -362,6 +416,26 @@ void check_boundary_sets(const Spec& s, const std::string& origin) {
     }
 }
 
+// A study of references only: neither amplitudes nor vibration_times. Its keys of perturbed runs
+// are refused (they would do nothing); several speeds need such a study.
+void read_study_kind(JsonReader& r, const json& doc, Spec& s) {
+    s.references_only =
+        doc.is_object() && !doc.contains("amplitudes") && !doc.contains("vibration_times");
+    if (s.references_only) {
+        for (const char* key : {"vibration", "twins", "twin_nudge", "extension", "clock_advance"})
+            if (doc.contains(key))
+                r.error(std::string("/") + key, doc.at(key),
+                        "must be absent in a study of references only (no amplitudes, no "
+                        "vibration_times): it has no perturbed runs");
+        s.times.assign(s.pressures_mpa.size(), TimesRule{});
+        return;
+    }
+    if (s.shear.velocities.size() > 1)
+        r.error("/shear/velocities", doc.at("shear").at("velocities"),
+                "several speeds need a study of references only (leave out amplitudes and "
+                "vibration_times), or give one speed");
+}
+
 }  // namespace
 
 Spec read_spec(const std::string& path) {
@@ -386,11 +460,15 @@ Spec parse_spec(const json& doc, const std::string& origin, const std::string& f
     read_pressures(r, doc, s);
     read_consolidation(r, doc, s.consolidation);
     read_shear(r, doc, s.shear);
-    read_vibration(r, doc, s.vibration);
-    read_amplitudes(r, doc, s);
-    read_vibration_times(r, doc, s);
-    read_controls(r, doc, s);
-    read_clock_advance(r, doc, s);
+    read_study_kind(r, doc, s);
+    if (!s.references_only) {
+        read_vibration(r, doc, s.vibration);
+        read_amplitudes(r, doc, s);
+        read_vibration_times(r, doc, s);
+        read_controls(r, doc, s);
+        read_clock_advance(r, doc, s);
+    }
+    s.threads_per_run = static_cast<int>(r.integer(doc, "", "threads_per_run", 0, 0));
     r.finish();
 
     check_boundary_sets(s, origin);

@@ -23,6 +23,16 @@ struct Consolidation {
 struct Shear {
     double velocity = 0.004, ramp_time = 0.5, duration = 20.0, damping = 0.0;
     double servo_gain = 1e-6, max_speed = 0.1, checkpoint_every = 2.0;
+    // Several shear speeds (`velocities`, ascending; a study of references only when there are
+    // more than one): one reference per pressure and speed. Holds `velocity` alone without them.
+    std::vector<double> velocities;
+    // The drive distance D (L0; NaN: none): each reference then shears for D / V, and `duration`
+    // is D / velocity.
+    double drive_distance = NAN;
+    // The servo gain of each (pressure, speed) from the rule of plan/shear_cells.hpp
+    // (`"servo_gain": "auto"`, the default with `velocities`) instead of one `servo_gain`.
+    bool servo_gain_per_cell = false;
+    double servo_gain_max = NAN;  // a cap on the rule's gains (NaN: none)
     // Extra checkpoints for the forks' catch-up (0: none). Those no fork starts from are deleted
     // once the vibration times are picked; the checkpoint_every ones stay.
     double fork_checkpoint_every = 0.0;
@@ -87,6 +97,9 @@ struct Spec {
     // setting (Simulation::set_skin), not part of the campaign's identity or hash.
     double skin = 0;
     ClockAdvance clock;
+    // A study of references only (neither `amplitudes` nor `vibration_times`): consolidations and
+    // reference shears, classified by regime (measure/regime_class.hpp), no perturbed runs.
+    bool references_only = false;
     nlohmann::json canonical;  // the whole spec, canonical, for hashing
 };
 

@@ -53,11 +53,12 @@ RestoredRun restore(const campaign::Spec& spec, const std::string& path) {
     return r;
 }
 
-// The reference's state at the start of shear: the consolidated state with the shear patch.
+// The reference's state at the start of shear: the consolidated state with the shear patch of
+// `cell`.
 RestoredRun shear_start(const campaign::Spec& spec, const std::string& consolidated,
-                        double pressure_mpa) {
+                        const plan::ShearCell& cell) {
     RestoredRun r = restore(spec, consolidated);
-    apply_drive_patch(r.sim, plan::shear_patch(spec, pressure_mpa), "shear patch");
+    apply_drive_patch(r.sim, plan::shear_patch(spec, cell), "shear patch");
     r.sim.sample_every = spec.shear.sample_every;
     return r;
 }
@@ -88,8 +89,11 @@ void run(const campaign::Spec& spec, const ConsolidateJob& job, const json& even
 
 void run(const campaign::Spec& spec, const ReferenceJob& job, const json& event, const Emit& emit) {
     RunRequest req = request_for(job.out, "reference");
-    RestoredRun r = job.resume.empty() ? shear_start(spec, job.start, job.pressure_mpa)
-                                       : restore(spec, job.resume);
+    plan::ShearCell cell = plan::shear_cell(spec, job.pressure_mpa, spec.shear.velocity);
+    if (job.velocity > 0) cell.velocity = job.velocity;
+    if (job.servo_gain > 0) cell.servo_gain = job.servo_gain;
+    RestoredRun r =
+        job.resume.empty() ? shear_start(spec, job.start, cell) : restore(spec, job.resume);
     const std::int64_t first_step = r.sim.step;
     req.steps = steps_until(r.sim, job.until);
     const std::int64_t total = std::max<std::int64_t>(1, req.steps);
@@ -123,8 +127,10 @@ void run(const campaign::Spec& spec, const ForkPointJob& job, const json& event,
     for (const ReferenceCheckpoint& c : job.checkpoints)
         if (c.time <= job.fork_time + 1e-12 && c.time > best_time && fs::exists(c.path))
             best = c.path, best_time = c.time;
-    RestoredRun r =
-        best.empty() ? shear_start(spec, job.start, job.pressure_mpa) : restore(spec, best);
+    RestoredRun r = best.empty()
+                        ? shear_start(spec, job.start,
+                                      plan::shear_cell(spec, job.pressure_mpa, spec.shear.velocity))
+                        : restore(spec, best);
     req.steps = steps_until(r.sim, job.fork_time);
     const Provenance prov = current_provenance(r.scene, job.reference);
     const RunSummary s = execute_run(r.sim, r.scene, prov, req);

@@ -39,7 +39,9 @@ struct ToJson {
                 {"until", r.until},
                 {"checkpoint_at", r.checkpoint_at},
                 {"out", r.out},
-                {"checkpoint_prefix", r.checkpoint_prefix}};
+                {"checkpoint_prefix", r.checkpoint_prefix},
+                {"velocity", r.velocity},
+                {"servo_gain", r.servo_gain}};
     }
     json operator()(const ForkPointJob& f) const {
         json cps = json::array();
@@ -76,10 +78,16 @@ Job job_from_json(const json& j) {
     const std::string kind = j.value("kind", "");
     if (kind == "consolidate") return ConsolidateJob{j.at("run"), j.at("pressure"), j.at("out")};
     if (kind == "reference")
-        return ReferenceJob{j.at("run"),   j.at("pressure"),
-                            j.at("start"), j.value("resume", ""),
-                            j.at("until"), j.value("checkpoint_at", std::vector<double>{}),
-                            j.at("out"),   j.at("checkpoint_prefix")};
+        return ReferenceJob{j.at("run"),
+                            j.at("pressure"),
+                            j.at("start"),
+                            j.value("resume", ""),
+                            j.at("until"),
+                            j.value("checkpoint_at", std::vector<double>{}),
+                            j.at("out"),
+                            j.at("checkpoint_prefix"),
+                            j.value("velocity", 0.0),
+                            j.value("servo_gain", 0.0)};
     if (kind == "fork") return fork_point_from(j);
     if (kind == "perturbed") return perturbed_from(j);
     if (kind == "clock_advance") {

@@ -30,6 +30,8 @@ struct ReferenceJob {
     double until = 0;                   // absolute time the shear ends at
     std::vector<double> checkpoint_at;  // the extra checkpoints for the forks
     std::string out, checkpoint_prefix;
+    // The cell's driving speed and servo gain (0: the campaign's shear.velocity / servo_gain).
+    double velocity = 0, servo_gain = 0;
 
     bool operator==(const ReferenceJob&) const = default;
 };

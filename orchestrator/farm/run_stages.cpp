@@ -22,9 +22,10 @@ std::vector<Job> reference_jobs(const Study& study, const PressureStages& ps) {
     std::string resume = layout.absolute(ref.checkpoint);
     if (!resume.empty() && !fs::exists(resume)) resume.clear();
     return {ReferenceJob{ref.id, ps.pressure_mpa, layout.absolute(study.row(ps.consolidate).output),
-                         resume, shear_start + study.spec.shear.duration,
-                         plan::fork_checkpoint_times(study.spec, shear_start),
-                         layout.run_file(ref.id), layout.checkpoint_prefix(ref.id)}};
+                         resume, shear_start + ps.cell.duration,
+                         plan::fork_checkpoint_times(study.spec, shear_start, ps.cell.duration),
+                         layout.run_file(ref.id), layout.checkpoint_prefix(ref.id),
+                         ps.cell.velocity, ps.cell.servo_gain}};
 }
 
 }  // namespace gouge::farm

@@ -75,15 +75,22 @@ void record_done(Study& study, const Job& job, const std::string& key, const jso
     if (const auto* p = std::get_if<PerturbedJob>(&job)) m = measure_perturbed(study, *p, false);
     if (const auto* c = std::get_if<ClockAdvanceJob>(&job))
         m = measure_perturbed(study, c->perturbed, true);
+    std::optional<db::Regime> regime;
+    if (const auto* r = std::get_if<ReferenceJob>(&job))
+        if (const PressureStages* ps = study.pressure_of_reference(r->run))
+            regime = regime_of_finished(study, *ps, e.at("out"));
     json provenance = e.value("provenance", json::object());
     provenance["time_end"] = e.value("time_end", NAN);
     study.store.mark_done(*job_run(job), study.layout.relative(e.at("out")),
                           e.value("seconds", 0.0), e.value("steps", 0), e.value("particles", 0),
-                          provenance, m);
+                          provenance, m, regime);
     study.log << "[info] done " << key << " (" << e.value("seconds", 0.0) << " s)";
     if (m)
         study.log << " friction drop " << m->friction_drop << ", energy release "
                   << m->energy_release;
+    if (regime)
+        study.log << " " << regime->regime_class << (regime->borderline ? " (borderline)" : "")
+                  << ", " << regime->slips << " slips";
     study.log << "\n";
     study.refresh();
 }
@@ -192,6 +199,7 @@ void schedule(Study& study, Farm& farm, ProgressLine& progress) {
 CampaignTotals run_campaign(const campaign::Spec& spec, const plan::Layout& layout,
                             db::Store& store, Farm& farm, std::ostream& log) {
     Study study(spec, layout, store, log);
+    record_missing_regimes(study);
     ProgressLine progress(study);
     try {
         schedule(study, farm, progress);

@@ -9,6 +9,7 @@
 //   vibration times listed: once consolidated; picked: once the reference is done (or, with
 //                   "pick": "online", from each new checkpoint of the running reference)
 //   fork points     once a reference checkpoint holds a sample at or past t' (or it is done)
+//   regime          a finished reference's class, recorded with it (farm/regime_stage.cpp)
 //   perturbed runs  once their fork point exists, the control first, then the others (measured
 //                   against it); a clock-advance run once the reference is done
 
@@ -54,6 +55,14 @@ std::vector<Job> perturbed_jobs(Study& study, PressureStages& ps);
 // The measures of a finished perturbed or clock-advance run (`out`: its run file) against its
 // control (measure/measures.hpp).
 db::Measures measure_perturbed(Study& study, const PerturbedJob& job, bool clock_advance);
+
+// The regime of a finished reference from its run file `out` (measure/regime_class.hpp), and the
+// same with a [warn] line instead of an error when it cannot be measured.
+db::Regime reference_regime(const Study& study, const PressureStages& ps, const std::string& out);
+std::optional<db::Regime> regime_of_finished(const Study& study, const PressureStages& ps,
+                                             const std::string& out);
+// Records the regime of every finished reference that has none (a folder begun before schema 4).
+void record_missing_regimes(Study& study);
 
 // Deletes a finished reference's fork checkpoints (shear.fork_checkpoint_every) that no fork
 // starts from; the regular ones (checkpoint_every) and the latest stay.

@@ -2,6 +2,7 @@
 
 #include "io/run_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gouge::farm {
@@ -10,15 +11,24 @@ Study::Study(const campaign::Spec& spec_, const plan::Layout& layout_, db::Store
              std::ostream& log_)
     : spec(spec_), layout(layout_), store(store_), log(log_) {
     refresh();
-    for (size_t k = 0; k < spec.pressures_mpa.size(); ++k) {
-        PressureStages ps;
-        ps.pressure_mpa = spec.pressures_mpa[k];
-        ps.index = k;
-        for (const auto& [id, r] : rows) {
-            if (std::abs(r.pressure_mpa - ps.pressure_mpa) > 1e-9) continue;
-            if (r.kind == "consolidate") ps.consolidate = id;
-            if (r.kind == "reference") ps.reference = id;
+    // The planned ids (plan/plan.hpp: the rows the store holds): one entry per reference, in the
+    // plan's order (pressure, then speed), with the consolidation it starts from.
+    std::string consolidate;
+    size_t k = 0;
+    for (const db::RunRow& r : plan::plan_runs(spec)) {
+        if (r.kind == "consolidate") {
+            consolidate = r.id;
+            k = static_cast<size_t>(
+                std::find(spec.pressures_mpa.begin(), spec.pressures_mpa.end(), r.pressure_mpa) -
+                spec.pressures_mpa.begin());
         }
+        if (r.kind != "reference") continue;
+        PressureStages ps;
+        ps.pressure_mpa = r.pressure_mpa;
+        ps.index = k;
+        ps.cell = plan::shear_cell(spec, r.pressure_mpa, r.velocity.value_or(spec.shear.velocity));
+        ps.consolidate = consolidate;
+        ps.reference = r.id;
         pressures.push_back(ps);
     }
 }

@@ -17,9 +17,12 @@
 
 namespace gouge::farm {
 
+// The stages of one reference: its pressure and shear cell (speed, duration, servo gain; several
+// per pressure in a study of several speeds, which share the pressure's consolidation).
 struct PressureStages {
     double pressure_mpa = 0;
     size_t index = 0;  // in spec.pressures_mpa and spec.times
+    plan::ShearCell cell;
     std::string consolidate, reference;
     bool times_known = false;         // all of them
     std::vector<double> t_prime;      // absolute; NaN: not known yet (picked online) or none found

@@ -91,6 +91,10 @@ bool pick_online_times(Study& study, PressureStages& ps) {
 }  // namespace
 
 void settle_vibration_times(Study& study, PressureStages& ps) {
+    if (study.spec.references_only) {  // no vibration times, no fork checkpoints
+        ps.times_known = ps.checkpoints_pruned = true;
+        return;
+    }
     if (!ps.times_known) {
         const campaign::TimesRule& rule = study.spec.times[ps.index];
         if (rule.online) {

@@ -1,6 +1,7 @@
 #include "plan/plan.hpp"
 
 #include "io/run_file.hpp"
+#include "plan/shear_cells.hpp"
 #include "scene/paper_parameters.hpp"
 
 #include <filesystem>
@@ -25,6 +26,54 @@ double model_stress(double pressure_mpa) {
     return pressure_mpa * paper::mpa;
 }
 
+namespace {
+
+// The perturbed runs of pressure index pi, forked from reference `ref`: every vibration time x
+// (the amplitudes, 0 first: the control, then the twins of the control).
+void add_perturbed_runs(const campaign::Spec& spec, size_t pi, const std::string& ref,
+                        std::vector<db::RunRow>& rows) {
+    const double p = spec.pressures_mpa[pi];
+    const campaign::TimesRule& rule = spec.times[pi];
+    const int n = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
+    for (int i = 0; i < n; ++i) {
+        json times = rule.listed.empty()
+                         ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
+                         : json{{"listed", rule.listed[i]}};
+        if (rule.online) times["online"] = true;  // only then: the default's ids stay
+        const size_t n_runs = spec.amplitudes.size() + static_cast<size_t>(spec.twins);
+        for (size_t k = 0; k < n_runs; ++k) {
+            const bool twin = k >= spec.amplitudes.size();
+            db::RunRow q;
+            q.kind = "perturbed";
+            q.pressure_mpa = p;
+            q.parent = ref;
+            q.vibration_index = i;
+            q.amplitude = twin ? 0.0 : spec.amplitudes[k];
+            json qp = {{"kind", q.kind},
+                       {"parent", ref},
+                       {"time", times},
+                       {"amplitude", *q.amplitude},
+                       {"extension", spec.extension},
+                       {"vibration", spec.canonical.value("vibration", json::object())}};
+            if (twin) {
+                q.twin = static_cast<int>(k - spec.amplitudes.size()) + 1;
+                qp["twin"] = *q.twin;
+                qp["nudge"] = twin_nudge(spec, *q.twin);
+            }
+            if (spec.clock.covers(p, *q.amplitude, twin))
+                qp["clock_advance"] = {{"margin", spec.clock.margin},
+                                       {"horizon", spec.clock.horizon}};
+            q.params_json = qp.dump();
+            q.id = canonical_hash(qp) + canonical_hash(json{{"salt", qp}});
+            rows.push_back(q);
+        }
+    }
+}
+
+}  // namespace
+
+// One consolidation per pressure, serving one reference per speed (a study of several speeds is
+// of references only, so a pressure with perturbed runs has one reference).
 std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
     std::vector<db::RunRow> rows;
     const json scene_hash = canonical_hash(spec.scene);
@@ -41,52 +90,19 @@ std::vector<db::RunRow> plan_runs(const campaign::Spec& spec) {
         c.id = canonical_hash(cp) + canonical_hash(json{{"salt", cp}});
         rows.push_back(c);
 
-        db::RunRow r;
-        r.kind = "reference";
-        r.pressure_mpa = p;
-        r.parent = c.id;
-        json rp = {{"kind", r.kind},
-                   {"parent", c.id},
-                   {"shear", spec.canonical.value("shear", json::object())}};
-        r.params_json = rp.dump();
-        r.id = canonical_hash(rp) + canonical_hash(json{{"salt", rp}});
-        rows.push_back(r);
-
-        const campaign::TimesRule& rule = spec.times[pi];
-        const int n = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
-        for (int i = 0; i < n; ++i) {
-            json times = rule.listed.empty()
-                             ? json{{"pick", i}, {"count", rule.count}, {"after", rule.after}}
-                             : json{{"listed", rule.listed[i]}};
-            if (rule.online) times["online"] = true;  // only then: the default's ids stay
-            // The amplitudes (0 first: the control), then the twins of the control.
-            const size_t n_runs = spec.amplitudes.size() + static_cast<size_t>(spec.twins);
-            for (size_t k = 0; k < n_runs; ++k) {
-                const bool twin = k >= spec.amplitudes.size();
-                db::RunRow q;
-                q.kind = "perturbed";
-                q.pressure_mpa = p;
-                q.parent = r.id;
-                q.vibration_index = i;
-                q.amplitude = twin ? 0.0 : spec.amplitudes[k];
-                json qp = {{"kind", q.kind},
-                           {"parent", r.id},
-                           {"time", times},
-                           {"amplitude", *q.amplitude},
-                           {"extension", spec.extension},
-                           {"vibration", spec.canonical.value("vibration", json::object())}};
-                if (twin) {
-                    q.twin = static_cast<int>(k - spec.amplitudes.size()) + 1;
-                    qp["twin"] = *q.twin;
-                    qp["nudge"] = twin_nudge(spec, *q.twin);
-                }
-                if (spec.clock.covers(p, *q.amplitude, twin))
-                    qp["clock_advance"] = {{"margin", spec.clock.margin},
-                                           {"horizon", spec.clock.horizon}};
-                q.params_json = qp.dump();
-                q.id = canonical_hash(qp) + canonical_hash(json{{"salt", qp}});
-                rows.push_back(q);
-            }
+        for (double v : shear_velocities(spec)) {
+            db::RunRow r;
+            r.kind = "reference";
+            r.pressure_mpa = p;
+            r.velocity = v;
+            r.parent = c.id;
+            json rp = {{"kind", r.kind},
+                       {"parent", c.id},
+                       {"shear", reference_shear_params(spec, shear_cell(spec, p, v))}};
+            r.params_json = rp.dump();
+            r.id = canonical_hash(rp) + canonical_hash(json{{"salt", rp}});
+            rows.push_back(r);
+            if (!spec.references_only) add_perturbed_runs(spec, pi, r.id, rows);
         }
     }
     return rows;
@@ -126,18 +142,21 @@ json consolidation_scene(const campaign::Spec& spec, double p) {
 }
 
 json shear_patch(const campaign::Spec& spec, double p) {
-    json patch = {
-        {"damping", spec.shear.damping},
-        {"boundary_sets",
-         {{{"name", "substrate_outer"}},
-          {{"name", "driver_outer"},
-           {"x", {{"velocity", spec.shear.velocity}, {"ramp_time", spec.shear.ramp_time}}},
-           {"y",
-            {{"servo",
-              {{"stress", model_stress(p)},
-               {"push", "-"},
-               {"gain", spec.shear.servo_gain},
-               {"max_speed", spec.shear.max_speed}}}}}}}}};
+    return shear_patch(spec, shear_cell(spec, p, spec.shear.velocity));
+}
+
+json shear_patch(const campaign::Spec& spec, const ShearCell& cell) {
+    json patch = {{"damping", spec.shear.damping},
+                  {"boundary_sets",
+                   {{{"name", "substrate_outer"}},
+                    {{"name", "driver_outer"},
+                     {"x", {{"velocity", cell.velocity}, {"ramp_time", spec.shear.ramp_time}}},
+                     {"y",
+                      {{"servo",
+                        {{"stress", model_stress(cell.pressure_mpa)},
+                         {"push", "-"},
+                         {"gain", cell.servo_gain},
+                         {"max_speed", spec.shear.max_speed}}}}}}}}};
     if (!spec.shear.materials.is_null()) patch["materials"] = spec.shear.materials;
     return patch;
 }
@@ -154,10 +173,15 @@ double run_end(const campaign::Spec& spec, double t_prime) {
 }
 
 std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start) {
+    return fork_checkpoint_times(spec, shear_start, spec.shear.duration);
+}
+
+std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start,
+                                          double duration) {
     std::vector<double> out;
     const double every = spec.shear.fork_checkpoint_every;
     if (every <= 0) return out;
-    for (long k = 1; k * every < spec.shear.duration; ++k) out.push_back(shear_start + k * every);
+    for (long k = 1; k * every < duration; ++k) out.push_back(shear_start + k * every);
     return out;
 }
 

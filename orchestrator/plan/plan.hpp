@@ -6,6 +6,7 @@
 
 #include "campaign/spec.hpp"
 #include "db/store.hpp"
+#include "plan/shear_cells.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -46,7 +47,9 @@ std::map<double, std::filesystem::path> reference_checkpoints(const campaign::Sp
 
 // The scene of a consolidation run at pressure p (servos on both outer sheets, settle rule).
 nlohmann::json consolidation_scene(const campaign::Spec& spec, double pressure_mpa);
-// The patch that turns a consolidated state into the reference shear.
+// The patch that turns a consolidated state into the reference shear: of a cell (its speed and
+// servo gain), or of the campaign's one speed at pressure p.
+nlohmann::json shear_patch(const campaign::Spec& spec, const ShearCell& cell);
 nlohmann::json shear_patch(const campaign::Spec& spec, double pressure_mpa);
 // The patch of a perturbed run: the substrate's outer sheet vibrates, W and the extension after it
 // sampled at every step; twin k > 0 (amplitude 0) also gets the nudge of twin_nudge(spec, k).
@@ -60,6 +63,9 @@ double run_end(const campaign::Spec& spec, double t_prime);
 // The reference's extra checkpoints for the forks (absolute times after shear_start, before its
 // end; empty without shear.fork_checkpoint_every).
 std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start);
+// The same for a reference shearing `duration` t0 (a cell's).
+std::vector<double> fork_checkpoint_times(const campaign::Spec& spec, double shear_start,
+                                          double duration);
 // The catch-up interval of a fork: the spacing of the reference checkpoints it can start from.
 double checkpoint_spacing(const campaign::Spec& spec);
 

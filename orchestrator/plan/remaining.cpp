@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 namespace gouge::plan {
 
@@ -20,39 +21,53 @@ double checkpoint_step(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The steps left of a consolidation (at its max_time: an upper bound) or 0 once done.
+double consolidation_left(const campaign::Spec& spec, const db::RunRow& con, double dt) {
+    return con.state == "done" ? 0.0 : spec.consolidation.max_time / dt * (1 - con.progress);
+}
+
+// The steps left of a reference, less what its latest checkpoint says is done.
+double reference_left(const campaign::Spec& spec, const db::RunRow& con, const db::RunRow& ref,
+                      db::Store& store, double dt) {
+    if (ref.state == "done") return 0.0;
+    const double start = con.state == "done" ? std::round(store.time_end(con.id) / dt) : 0.0;
+    const double from = checkpoint_step(ref.checkpoint);
+    const ShearCell cell =
+        shear_cell(spec, ref.pressure_mpa, ref.velocity.value_or(spec.shear.velocity));
+    return std::round(cell.duration / dt) - (from > start ? from - start : 0.0);
+}
+
+}  // namespace
+
 RemainingWork remaining_work(const campaign::Spec& spec, const std::vector<db::RunRow>& runs,
                              db::Store& store) {
     RemainingWork out;
     const double dt = time_step(spec);
     const double perturbed_steps = (run_end(spec, 0.0) + spec.vibration.fork_lead) / dt;
-    for (size_t k = 0; k < spec.pressures_mpa.size(); ++k) {
-        const double p = spec.pressures_mpa[k];
-        const db::RunRow *con = nullptr, *ref = nullptr;
-        for (const auto& r : runs) {
-            if (std::abs(r.pressure_mpa - p) > 1e-9) continue;
-            if (r.kind == "consolidate") con = &r;
-            if (r.kind == "reference") ref = &r;
-            if (r.kind == "perturbed" && r.state != "done")
-                out.steps += perturbed_steps * (1 - r.progress);
+    std::map<std::string, const db::RunRow*> by_id;
+    for (const auto& r : runs) by_id[r.id] = &r;
+    for (const auto& r : runs) {
+        if (r.kind == "perturbed" && r.state != "done")
+            out.steps += perturbed_steps * (1 - r.progress);
+        if (r.kind == "consolidate") {
+            out.steps += consolidation_left(spec, r, dt);
+            out.upper_bound = out.upper_bound || r.state != "done";
         }
-        if (!con || !ref) continue;
-        double chain = 0, start = 0;
-        if (con->state != "done") {
-            chain += spec.consolidation.max_time / dt * (1 - con->progress);
-            out.upper_bound = true;
-        } else {
-            start = std::round(store.time_end(con->id) / dt);
-        }
-        if (ref->state != "done") {
-            const double from = checkpoint_step(ref->checkpoint);
-            chain += std::round(spec.shear.duration / dt) - (from > start ? from - start : 0.0);
-        }
+        if (r.kind != "reference" || !r.parent || !by_id.count(*r.parent)) continue;
+        const db::RunRow& con = *by_id.at(*r.parent);
+        const double left = reference_left(spec, con, r, store, dt);
+        out.steps += left;
+        out.longest_chain = std::max(out.longest_chain, consolidation_left(spec, con, dt) + left);
+        const auto k = static_cast<size_t>(
+            std::find(spec.pressures_mpa.begin(), spec.pressures_mpa.end(), r.pressure_mpa) -
+            spec.pressures_mpa.begin());
+        if (k >= spec.times.size()) continue;
         const campaign::TimesRule& rule = spec.times[k];
         const int times = rule.listed.empty() ? rule.count : static_cast<int>(rule.listed.size());
         for (int i = 0; i < times; ++i)  // catch-up, on average half a checkpoint spacing
-            if (!store.fork_point(ref->id, i)) out.steps += 0.5 * checkpoint_spacing(spec) / dt;
-        out.steps += chain;
-        out.longest_chain = std::max(out.longest_chain, chain);
+            if (!store.fork_point(r.id, i)) out.steps += 0.5 * checkpoint_spacing(spec) / dt;
     }
     return out;
 }
