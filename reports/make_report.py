@@ -38,6 +38,7 @@ from matplotlib.cm import ScalarMappable  # noqa: E402
 from reports.campaign_data import Campaign, BadInput, MPA_TO_MODEL, gouge  # noqa: E402
 from reports.fit import power_law_fit  # noqa: E402
 from reports.regime import summary as regime_summary  # noqa: E402
+from reports import regime_map  # noqa: E402
 
 FIXED_NOISE = 1e-4       # friction-drop noise level when no usable A = 0 controls exist
 NOISE_FACTOR = 3.0       # noise = NOISE_FACTOR x std(friction_drop of A = 0 controls)
@@ -552,6 +553,18 @@ def fig_clock_advance(out, events):
                    "shear-stress level at t′; grey: 3 × the twins' RMS advance (the chaos floor).")
 
 
+def fig_regime_map(c, out):
+    """The σn–V map of a study of references only (reports/regime_map.py), its cells in
+    regime_map.csv beside it."""
+    cells = c.data.records("regimes")
+    if not cells:
+        raise Skip("no reference has a regime yet (the regimes table is empty)")
+    fig, caption = regime_map.draw(cells, plt)
+    files = out.save_figure(fig, "regime_map")
+    out.write_text("regime_map.csv", regime_map.table_csv(cells))
+    return files + ["regime_map.csv"], caption
+
+
 def r_id(run):
     return run["id"][:12]
 
@@ -656,6 +669,9 @@ def build(folder, outdir):
 
     if any('"clock_advance"' in (e.get("params_json") or "") for e in events):
         attempt("Clock advance of the next slip", lambda: fig_clock_advance(out, events))
+
+    if c.data.references_only():
+        attempt("Regime map — σn × V", lambda: fig_regime_map(c, out))
 
     summary = _summary(c, pressures, events, thr, fit, fit_by_p, figures, unexpected)
     summary["weakening_threshold"] = {("%g" % p): w for p, w in weak.items()}

@@ -59,6 +59,8 @@ if(GOUGE_PYTHON)
     set_tests_properties(reports PROPERTIES LABELS reports TIMEOUT 300)
     add_test(NAME regime COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_regime.py)
     set_tests_properties(regime PROPERTIES LABELS reports TIMEOUT 60)
+    add_test(NAME regime_map COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_regime_map.py)
+    set_tests_properties(regime_map PROPERTIES LABELS reports TIMEOUT 120)
     add_test(NAME fidelity COMMAND ${GOUGE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/reports/test_fidelity.py)
     set_tests_properties(fidelity PROPERTIES LABELS reports TIMEOUT 120)
     add_test(NAME paper_study

@@ -13,6 +13,11 @@ _TABLES = {
     "fork_points": "SELECT * FROM fork_points",
     "measures": "SELECT * FROM measures",
 }
+# Tables of later schemas: empty in a database from before them (schema 4: regimes).
+_OPTIONAL_TABLES = {
+    "regimes": "SELECT r.pressure_mpa, r.velocity, g.* FROM regimes g "
+               "JOIN runs r ON r.id = g.reference_id ORDER BY r.pressure_mpa, r.velocity",
+}
 _RUN_COLUMNS = ["id", "kind", "pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin",
                 "parent", "state", "steps", "particles", "output"]
 _RUN_CONDITIONS = ["pressure_mpa", "t_prime", "amplitude", "twin"]
@@ -44,6 +49,9 @@ class Campaign:
             con = sqlite3.connect("file:%s?mode=ro" % self.db_path, uri=True, timeout=30)
             try:
                 self._rows = {name: self._read(con, sql) for name, sql in _TABLES.items()}
+                have = {r[0] for r in con.execute("SELECT name FROM sqlite_master")}
+                for name, sql in _OPTIONAL_TABLES.items():
+                    self._rows[name] = self._read(con, sql) if name in have else []
             finally:
                 con.close()
         except sqlite3.Error as e:
@@ -102,6 +110,22 @@ class Campaign:
 
     def clock_advance(self, pressure=None):
         return self.query("clock-advance", pressure)
+
+    def regimes(self):
+        """One row per classified reference (the regimes table, schema 4; docs/regime-map):
+        pressure_mpa, velocity, drive_distance, slips, slip_rate, ..., class, borderline. Empty
+        for a database from before it."""
+        return _frame(self._rows["regimes"], ["pressure_mpa", "velocity"])
+
+    def references_only(self):
+        """Whether the study has no perturbed runs by design (its campaign names neither
+        amplitudes nor vibration_times: a regime map)."""
+        import json
+        for c in self._rows["campaigns"]:
+            spec = json.loads(c["spec_json"] or "{}")
+            if "amplitudes" not in spec and "vibration_times" not in spec:
+                return True
+        return False
 
     # --- runs -------------------------------------------------------------------------------
     def run(self, run_id):

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Tests of the regime map (reports/regime_map.py, drawn by make_report.py) on a synthetic folder.
+
+Run: python3 tests/reports/test_regime_map.py     (from anywhere; a few seconds)
+Builds, in a temporary folder, a campaign database of schema 4 (db/migrations/*.sql) for a study
+of references only: 2 pressures x 3 speeds with a row each in the regimes table, no run files.
+Checks that make_report.py draws regime_map.png/.svg and writes regime_map.csv with every cell
+and the paper's two points, and that an ordinary study (with amplitudes) gets no map. Prints
+"N passed, M failed" as its last line and exits non-zero on any failure.
+"""
+import csv
+import glob
+import json
+import os
+import shutil
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, ROOT)
+from reports import interpreter  # noqa: E402
+
+interpreter.ensure("test_regime_map.py")
+
+MIGRATIONS = sorted(glob.glob(os.path.join(ROOT, "db", "migrations", "*.sql")))
+MAKE_REPORT = os.path.join(ROOT, "reports", "make_report.py")
+CELLS = [  # pressure, V, class, borderline
+    (4.0, 0.001, "transitional", 0), (4.0, 0.004, "steady sliding", 1),
+    (4.0, 0.04, "steady sliding", 0), (40.0, 0.001, "stick-slip", 0),
+    (40.0, 0.004, "stick-slip", 1), (40.0, 0.04, "transitional", 0),
+]
+
+
+def make_folder(folder, references_only=True):
+    os.makedirs(folder)
+    con = sqlite3.connect(os.path.join(folder, "campaign.db"))
+    for k, path in enumerate(MIGRATIONS):
+        with open(path) as f:
+            con.executescript(f.read())
+        if k > 0:
+            con.execute("UPDATE schema_version SET version = ?", (k + 1,))
+    spec = {"name": "map", "pressures_MPa": [4, 40], "shear": {"velocities": [0.001, 0.004, 0.04]}}
+    if not references_only:
+        spec.update({"amplitudes": [1e-6], "vibration_times": {"times": [1.0]}})
+    con.execute("INSERT INTO campaigns (id, name, file, spec_hash, spec_json, created) "
+                "VALUES (1, 'map', 'map.json', 'h', ?, 0)", (json.dumps(spec),))
+    for i, (p, v, cls, border) in enumerate(CELLS):
+        con.execute("INSERT OR IGNORE INTO runs (id, campaign_id, kind, pressure_mpa, state, "
+                    "params_json) VALUES (?, 1, 'consolidate', ?, 'done', '{}')", ("c%g" % p, p))
+        ref = "r%d" % i
+        con.execute("INSERT INTO runs (id, campaign_id, kind, pressure_mpa, parent, state, "
+                    "params_json, velocity) VALUES (?, 1, 'reference', ?, ?, 'done', '{}', ?)",
+                    (ref, p, "c%g" % p, v))
+        con.execute("INSERT INTO regimes (reference_id, drive_distance, window_begin, window_end, "
+                    "slips, slip_rate, slip_rate_se, k_jump, k_jump_log_se, mu_p5, mu_p50, mu_p95, "
+                    "mu_spread_se, sigma_p5_mpa, sigma_p95_mpa, class, borderline, "
+                    "borderline_rules) VALUES (?, 0.25, 1, 2, 10, 80, 25, 150, 0.1, 0.4, 0.42, "
+                    "0.45, 0.002, ?, ?, ?, ?, ?)",
+                    (ref, p * 0.995, p * 1.005, cls, border, "slip_rate" if border else None))
+    con.commit()
+    con.close()
+
+
+def run_report(folder):
+    return subprocess.run([sys.executable, MAKE_REPORT, folder], capture_output=True, text=True,
+                          timeout=120)
+
+
+class RegimeMapOfAStudyOfReferencesOnly(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="gouge_regime_map_")
+        cls.folder = os.path.join(cls.tmp, "map")
+        make_folder(cls.folder)
+        cls.result = run_report(cls.folder)
+        cls.report = os.path.join(cls.folder, "report")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_the_report_succeeds(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+
+    def test_the_map_is_drawn_with_its_csv(self):
+        for name in ("regime_map.png", "regime_map.svg", "regime_map.csv"):
+            self.assertTrue(os.path.isfile(os.path.join(self.report, name)), name)
+        with open(os.path.join(self.report, "summary.json")) as f:
+            figures = json.load(f)["figures"]
+        drawn = [v for k, v in figures.items() if k.startswith("Regime map")]
+        self.assertEqual(len(drawn), 1)
+        self.assertIn("regime_map.png", drawn[0])
+
+    def test_the_csv_holds_every_cell_and_the_papers_two_points(self):
+        with open(os.path.join(self.report, "regime_map.csv")) as f:
+            rows = list(csv.DictReader(f))
+        ours = [r for r in rows if r["source"] == "this study"]
+        paper = [r for r in rows if r["source"] == "paper"]
+        self.assertEqual(len(ours), len(CELLS))
+        got = {(float(r["pressure_mpa"]), float(r["velocity"])): (r["class"], r["borderline"])
+               for r in ours}
+        for p, v, cls, border in CELLS:
+            self.assertEqual(got[(p, v)], (cls, str(border)))
+        self.assertEqual({(float(r["pressure_mpa"]), r["class"]) for r in paper},
+                         {(4.0, "steady sliding"), (40.0, "stick-slip")})
+
+    def test_the_caption_names_the_cells_and_the_distance(self):
+        with open(os.path.join(self.report, "index.html"), encoding="utf-8") as f:
+            page = f.read()
+        self.assertIn("Regime map — 6 cells", page)
+        self.assertIn("0.25 L0 of drive", page)
+
+
+class NoMapForAnOrdinaryStudy(unittest.TestCase):
+    def test_a_study_with_amplitudes_has_no_map(self):
+        tmp = tempfile.mkdtemp(prefix="gouge_regime_map_ordinary_")
+        try:
+            folder = os.path.join(tmp, "ordinary")
+            make_folder(folder, references_only=False)
+            r = run_report(folder)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(folder, "report", "regime_map.png")))
+            with open(os.path.join(folder, "report", "summary.json")) as f:
+                figures = json.load(f)["figures"]
+            self.assertFalse([k for k in figures if k.startswith("Regime map")])
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main():
+    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
+    failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
+    passed = result.testsRun - failed - len(result.skipped)
+    print("%d passed, %d failed" % (passed, failed))
+    return 0 if failed == 0 and result.testsRun > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
