@@ -123,7 +123,8 @@ class Campaign:
         import json
         for c in self._rows["campaigns"]:
             spec = json.loads(c["spec_json"] or "{}")
-            if "amplitudes" not in spec and "vibration_times" not in spec:
+            if "pressures_MPa" in spec and "amplitudes" not in spec and \
+                    "vibration_times" not in spec:
                 return True
         return False
 

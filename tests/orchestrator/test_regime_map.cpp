@@ -6,6 +6,8 @@
 
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
+#include "db/migrations.hpp"
+#include "db/store.hpp"
 #include "plan/plan.hpp"
 #include "plan/shear_cells.hpp"
 #include "support/command.hpp"
@@ -103,13 +105,58 @@ TEST(RegimeMapSpec, SpeedsDistanceAndGainsPerCellAndOneConsolidationPerPressure)
 }
 
 TEST(RegimeMapSpec, AStudyWithoutTheNewKeysKeepsItsShearObjectAndSoItsIds) {
-    const campaign::Spec s = campaign::read_spec(smoke);
-    EXPECT_FALSE(plan::per_cell_shear(s));
-    EXPECT_FALSE(s.references_only);
-    for (const db::RunRow& r : plan::plan_runs(s)) {
-        if (r.kind != "reference") continue;
-        EXPECT_EQ(json::parse(r.params_json).at("shear"), s.canonical.at("shear"));
+    for (const char* name : {"smoke", "quick", "paper"}) {
+        const campaign::Spec s =
+            campaign::read_spec(std::string(GOUGE_SOURCE_DIR) + "/campaigns/" + name + ".json");
+        EXPECT_FALSE(plan::per_cell_shear(s)) << name;
+        EXPECT_FALSE(s.references_only) << name;
+        int references = 0;
+        for (const db::RunRow& r : plan::plan_runs(s)) {
+            if (r.kind != "reference") continue;
+            ++references;
+            EXPECT_EQ(json::parse(r.params_json).at("shear"), s.canonical.at("shear")) << name;
+            EXPECT_EQ(r.velocity, s.shear.velocity) << name;
+        }
+        EXPECT_EQ(references, static_cast<int>(s.pressures_mpa.size())) << name;
     }
+}
+
+// A database of schema 3 migrated to 4: its references get their V from their parameters, the
+// regimes table is there (empty), and a regime row goes in and comes out of the query.
+TEST(RegimeMapStore, MigratingASchemaThreeDatabaseFillsTheSpeedsOfItsReferences) {
+    const fs::path dir = scratch_dir("regime_map_store");
+    const std::string path = (dir / "campaign.db").string();
+    {
+        db::Connection c(path, false);
+        for (int k = 0; k < 3; ++k) c.exec(db::migrations()[k]);
+        c.exec("UPDATE schema_version SET version = 3;"
+               "INSERT INTO campaigns VALUES (1, 'old', 'old.json', 'h', '{}', 0);"
+               "INSERT INTO runs (id, campaign_id, kind, pressure_mpa, state, params_json) VALUES "
+               "('ref', 1, 'reference', 40, 'done', '{\"shear\": {\"velocity\": 0.004}}'), "
+               "('con', 1, 'consolidate', 40, 'done', '{}');");
+    }
+    db::Store store(path);
+    EXPECT_EQ(store.schema_version(), 4);
+    const auto ref = store.run("ref");
+    ASSERT_TRUE(ref && ref->velocity);
+    EXPECT_DOUBLE_EQ(*ref->velocity, 0.004);
+    EXPECT_FALSE(store.run("con")->velocity);
+    EXPECT_TRUE(store.references_with_regime().empty());
+    db::Regime g;
+    g.reference_id = "ref";
+    g.drive_distance = 0.25;
+    g.slips = 1;
+    g.k_jump_log_se = INFINITY;  // one slip: stored as NULL
+    g.regime_class = "transitional";
+    g.borderline = true;
+    g.borderline_rules = "k_jump";
+    store.set_regime(g);
+    const db::Table t = db::query_regimes(store.connection(), std::nullopt);
+    ASSERT_EQ(t.rows.size(), 1u);
+    const std::string csv = db::format_table(t, "csv");
+    EXPECT_NE(csv.find("40,0.004,0.25,1,"), std::string::npos) << csv;
+    EXPECT_NE(csv.find(",transitional,1,k_jump,ref"), std::string::npos) << csv;
+    fs::remove_all(dir);
 }
 
 struct BadKey {
