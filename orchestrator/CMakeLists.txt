@@ -2,6 +2,7 @@
 add_library(gouge_orchestrator STATIC
     campaign/spec.cpp
     plan/plan.cpp
+    plan/shear_cells.cpp
     plan/pick_times.cpp
     plan/remaining.cpp
     plan/preflight.cpp
@@ -10,12 +11,14 @@ add_library(gouge_orchestrator STATIC
     measure/thresholds.cpp
     measure/compare.cpp
     measure/slips.cpp
+    measure/regime_class.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp
     farm/jobs.cpp
     farm/study.cpp
     farm/run_stages.cpp
+    farm/regime_stage.cpp
     farm/vibration_times.cpp
     farm/fork_points.cpp
     farm/perturbed_stage.cpp
