@@ -9,6 +9,7 @@ add_library(gouge_solver STATIC
     integrate/integrator.cpp
     boundary/boundary_set.cpp
     observe/observables.cpp
+    observe/contact_groups.cpp
     engine/simulation.cpp
     engine/runner.cpp
     io/json_reader.cpp

@@ -288,18 +288,30 @@ std::int64_t check_header(const h5::File& f, const std::string& path) {
     return version;
 }
 
-// The series of a file of `version`: a column the version did not have yet (the one added by
-// version 3) is NaN over its samples.
+// The version that added each series column after the first; a file of an older version reads it
+// as NaN over its samples (docs/reference/run-file.md, the version table).
+std::int64_t series_column_version(const std::string& name) {
+    if (name == "kinetic_energy_bulk") return 3;
+    for (const char* added :
+         {"substrate_shear_stress", "substrate_normal_stress", "gouge_thickness",
+          "slip_stick_ratio_gouge_gouge", "slip_stick_ratio_gouge_hcp",
+          "slip_stick_ratio_gouge_roughness", "slip_stick_ratio_gouge_block"})
+        if (name == added) return 5;
+    return 1;
+}
+
+// The series of a file of `version`: a column the version did not have yet is NaN over its
+// samples.
 void read_series_columns(const h5::File& f, std::int64_t version, const std::string& path,
                          Series& s) {
     size_t rows = 0;
     for (size_t c = 0; c < s.names.size(); ++c) {
-        if (version < 3 && s.names[c] == "kinetic_energy_bulk") continue;
+        if (version < series_column_version(s.names[c])) continue;
         s.columns[c] = h5::read_double(f, "/series/" + s.names[c]);
         rows = s.columns[c].size();
     }
     for (size_t c = 0; c < s.names.size(); ++c)
-        if (version < 3 && s.names[c] == "kinetic_energy_bulk")
+        if (version < series_column_version(s.names[c]))
             s.columns[c].assign(rows, std::numeric_limits<double>::quiet_NaN());
     for (const auto& col : s.columns)
         if (col.size() != s.rows())

@@ -20,8 +20,10 @@ namespace gouge {
 // are read (no local damping, no dashpots). Version 3 (2026-12-16): /series/kinetic_energy_bulk;
 // older files read it as NaN over their samples. Version 4 (2026-12-18): a velocity ramp's
 // initial speed (the 18th column of /boundary/k/motion; older files: 0) and a tethered set's
-// `tether` attribute.
-inline constexpr std::int64_t run_file_format_version = 4;
+// `tether` attribute. Version 5 (2026-12-19): the series columns substrate_shear_stress,
+// substrate_normal_stress, gouge_thickness and slip_stick_ratio_<group> (observe/observables.hpp);
+// older files read them as NaN over their samples.
+inline constexpr std::int64_t run_file_format_version = 5;
 inline constexpr std::int64_t oldest_readable_run_file_version = 1;
 
 struct Provenance {

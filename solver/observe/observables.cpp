@@ -1,7 +1,10 @@
 #include "observe/observables.hpp"
 
+#include "observe/contact_groups.hpp"
+
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
@@ -22,7 +25,31 @@ std::vector<std::string> observable_names() {
             "thickness",
             "drive_x",
             "drive_y",
-            "kinetic_energy_bulk"};
+            "kinetic_energy_bulk",
+            "substrate_shear_stress",
+            "substrate_normal_stress",
+            "gouge_thickness",
+            "slip_stick_ratio_gouge_gouge",
+            "slip_stick_ratio_gouge_hcp",
+            "slip_stick_ratio_gouge_roughness",
+            "slip_stick_ratio_gouge_block"};
+}
+
+double gouge_layer_thickness(const Particles& p) {
+    // Two passes in particle order: the mean, then the spread about it. The centres of a layer of
+    // spheres fill it to a radius from each face: the width of the centres plus twice the mean
+    // radius.
+    double sum = 0, radii = 0;
+    Index n = 0;
+    for (Index i = 0; i < p.size(); ++i)
+        if (p.group[i].kind == Kind::gouge) sum += p.x(1, i), radii += p.radius[i], ++n;
+    if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+    const double mean = sum / static_cast<double>(n);
+    double squares = 0;
+    for (Index i = 0; i < p.size(); ++i)
+        if (p.group[i].kind == Kind::gouge) squares += (p.x(1, i) - mean) * (p.x(1, i) - mean);
+    return std::sqrt(12.0 * squares / static_cast<double>(n)) +
+           2.0 * radii / static_cast<double>(n);
 }
 
 GougeKineticEnergy gouge_kinetic_energies(const Particles& p) {
@@ -116,6 +143,7 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
                                        const ObservableConfig& cfg) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     double tau = nan, sigma = nan, mu = nan, thickness = nan, drive_x = nan, drive_y = nan;
+    double tau_substrate = nan, sigma_substrate = nan;
     if (cfg.stress_set >= 0) {
         const BoundarySet& top = sets[cfg.stress_set];
         const Vec3 f = top.total_force(p);
@@ -127,6 +155,12 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
         drive_y = o[1];
         if (cfg.bottom_set >= 0)
             thickness = top.mean_position(p)[1] - sets[cfg.bottom_set].mean_position(p)[1];
+    }
+    if (cfg.bottom_set >= 0) {
+        // The same from the substrate's side: the system pushes it in -Y and drags it in +X.
+        const Vec3 f = sets[cfg.bottom_set].total_force(p);
+        tau_substrate = f[0] / cfg.area;
+        sigma_substrate = -f[1] / cfg.area;
     }
     // Touching pairs, and among those with a gouge particle the slipping and the sticking ones
     // (an unknown state counts as sticking). Integer counts: exact in any order, so one
@@ -154,6 +188,7 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
     }
     const double ratio = sticking > 0 ? static_cast<double>(slipping) / sticking : nan;
     const GougeKineticEnergy k = gouge_kinetic_energies(p);
+    const ContactGroupCounts groups = count_contact_groups(p, pairs, ws);
     return {t,
             static_cast<double>(step),
             mu,
@@ -167,7 +202,14 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
             thickness,
             drive_x,
             drive_y,
-            k.bulk};
+            k.bulk,
+            tau_substrate,
+            sigma_substrate,
+            gouge_layer_thickness(p),
+            groups[0].ratio(),
+            groups[1].ratio(),
+            groups[2].ratio(),
+            groups[3].ratio()};
 }
 
 }  // namespace gouge

@@ -12,6 +12,16 @@
 //   slip_stick_ratio= slipping / sticking contacts among touching pairs with a gouge particle
 //   thickness       = mean Y of the top set minus mean Y of the bottom set
 //   drive_x         = X offset of the top set (driving-block displacement)
+//   substrate_shear_stress, substrate_normal_stress = F_x / A and -F_y / A of the force the system
+//                     exerts on the bottom set (the substrate's outer layer): the stresses read
+//                     from the substrate's side
+//   gouge_thickness = sqrt(12) x the standard deviation of the gouge centres' Y (the width of
+//                     centres filling a band uniformly with that spread) + 2 x the mean gouge
+//                     radius (the centres stay a radius from each face): the gouge alone, without
+//                     the blocks
+//   slip_stick_ratio_<group> = slipping / sticking contacts of one interaction group
+//                     (observe/contact_groups.hpp: gouge_gouge, gouge_hcp, gouge_roughness,
+//                     gouge_block)
 
 #include "boundary/boundary_set.hpp"
 #include "contact/force_field.hpp"
@@ -45,6 +55,9 @@ struct GougeKineticEnergy {
 GougeKineticEnergy gouge_kinetic_energies(const Particles& p);
 double gouge_kinetic_energy(const Particles& p);
 double gouge_kinetic_energy_bulk(const Particles& p);
+// sqrt(12) x the standard deviation of the gouge centres' Y (NaN with fewer than 2 gouge
+// particles).
+double gouge_layer_thickness(const Particles& p);
 // Kinetic energy of every particle that moves freely (inv_mass > 0), translational + rotational.
 double free_kinetic_energy(const Particles& p);
 // Elastic energy stored in touching pairs (normal springs), bonds and walls; shear springs

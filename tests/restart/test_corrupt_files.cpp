@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <vector>
 
 using namespace gouge;
@@ -102,8 +103,9 @@ TEST_F(CorruptFile, NewerVersionIsRefused) {
 }
 
 // Version 2 added /forcefield/local_damping and /forcefield/restitution, version 3
-// /series/kinetic_energy_bulk: they round-trip, and older files (without them) are still read,
-// with no local damping, no dashpot, and the bulk kinetic energy NaN over their samples.
+// /series/kinetic_energy_bulk, version 5 the substrate's stresses, the gouge thickness and the
+// per-group slip/stick ratios: they round-trip, and older files (without them) are still read,
+// with no local damping, no dashpot, and the missing series columns NaN over their samples.
 TEST_F(CorruptFile, OlderVersionsAreReadWithoutWhatTheyDidNotHave) {
     Simulation s = sheared_packing(8, 4);
     s.ff.local_damping = 0.3;
@@ -129,6 +131,33 @@ TEST_F(CorruptFile, OlderVersionsAreReadWithoutWhatTheyDidNotHave) {
         H5Aclose(a);
         H5Fclose(f);
     };
+    const std::vector<std::string> added_in_5 = {"substrate_shear_stress",
+                                                 "substrate_normal_stress",
+                                                 "gouge_thickness",
+                                                 "slip_stick_ratio_gouge_gouge",
+                                                 "slip_stick_ratio_gouge_hcp",
+                                                 "slip_stick_ratio_gouge_roughness",
+                                                 "slip_stick_ratio_gouge_block"};
+    for (const std::string& c : added_in_5) {  // the same values, NaN where no ratio is defined
+        const auto &read = v3.sim.series.column(c), &written = s.series.column(c);
+        ASSERT_EQ(read.size(), written.size()) << c;
+        for (size_t k = 0; k < read.size(); ++k)
+            EXPECT_TRUE(read[k] == written[k] || (std::isnan(read[k]) && std::isnan(written[k])))
+                << c;
+    }
+    {
+        const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        for (const std::string& c : added_in_5) H5Ldelete(f, ("/series/" + c).c_str(), H5P_DEFAULT);
+        H5Fclose(f);
+    }
+    downgrade(4, {});
+    const RestoredRun v4 = read_run_file(p);
+    EXPECT_EQ(v4.format_version, 4);
+    for (const std::string& c : added_in_5)
+        for (double x : v4.sim.series.column(c)) EXPECT_TRUE(std::isnan(x)) << c;
+    EXPECT_EQ(v4.sim.series.column("kinetic_energy_bulk"), s.series.column("kinetic_energy_bulk"));
+    EXPECT_EQ(v4.sim.series.column("mu"), s.series.column("mu"));
+
     downgrade(2, {"/series/kinetic_energy_bulk"});
     const RestoredRun v2 = read_run_file(p);
     EXPECT_EQ(v2.format_version, 2);

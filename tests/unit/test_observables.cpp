@@ -1,12 +1,14 @@
 // Observables against their definitions: the gouge kinetic energy and its bulk (without the
 // largest few particle contributions) on hand-made particles whose energies are known exactly;
 // the contact counts of a sheared packing with blocks against a plain count over the pairs.
+#include "observe/contact_groups.hpp"
 #include "observe/observables.hpp"
 #include "support/systems.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace gouge {
 namespace {
@@ -88,6 +90,89 @@ TEST(ContactCounts, TouchingPairsAndTheSlippingAndStickingOnesWithGougeAsDefined
 TEST(KineticEnergy, TheBulkIsAColumnOfTheSeries) {
     const auto names = observable_names();
     EXPECT_NE(std::find(names.begin(), names.end(), "kinetic_energy_bulk"), names.end());
+}
+
+// Particles 0, 1 gouge; 2 hcp; 3 roughness. Pairs (owner < partner) with hand-set states:
+//   0-1 slipping, 0-2 sticking, 0-3 slipping, 1-2 unknown (counts as sticking), 1-3 apart,
+//   2-3 slipping (no gouge: in no group).
+TEST(ContactGroups, HandSetPairStatesGiveTheirCountsPerGroup) {
+    Particles p = resting(3);
+    p.group[2].kind = Kind::hcp;
+    p.group[3].kind = Kind::roughness;
+    PairList pairs;
+    pairs.start = {0, 3, 5, 6, 6};
+    pairs.partner = {1, 2, 3, 2, 3, 3};
+    ForceWorkspace ws;
+    ws.pair_state = {PairState::slipping, PairState::sticking, PairState::slipping,
+                     PairState::unknown,  PairState::apart,    PairState::slipping};
+    const ContactGroupCounts c = count_contact_groups(p, pairs, ws);
+    const auto group = [&](ContactGroup g) { return c[static_cast<int>(g)]; };
+    EXPECT_EQ(group(ContactGroup::gouge_gouge).slipping, 1);
+    EXPECT_EQ(group(ContactGroup::gouge_gouge).sticking, 0);
+    EXPECT_TRUE(std::isnan(group(ContactGroup::gouge_gouge).ratio()));
+    EXPECT_EQ(group(ContactGroup::gouge_hcp).slipping, 0);
+    EXPECT_EQ(group(ContactGroup::gouge_hcp).sticking, 2);
+    EXPECT_EQ(group(ContactGroup::gouge_hcp).ratio(), 0.0);
+    EXPECT_EQ(group(ContactGroup::gouge_roughness).slipping, 1);
+    EXPECT_EQ(group(ContactGroup::gouge_roughness).sticking, 0);
+    EXPECT_EQ(group(ContactGroup::gouge_block).slipping, 1);
+    EXPECT_EQ(group(ContactGroup::gouge_block).sticking, 2);
+    EXPECT_EQ(group(ContactGroup::gouge_block).ratio(), 0.5);
+    ws.pair_state.pop_back();  // a state that does not match the list: no counts
+    EXPECT_EQ(count_contact_groups(p, pairs, ws)[0].slipping, 0);
+}
+
+// The groups split the mixed count of the series: gouge-gouge + gouge-block = all with gouge.
+TEST(ContactGroups, TheGroupsOfASheetedPackingAddUpToTheMixedCount) {
+    Simulation s = test::sheared_packing(8, 4);
+    for (Index i = 0; i < s.p.size(); ++i)  // a block layer at the bottom, half hcp half roughness
+        if (s.p.x(1, i) < 2.0) s.p.group[i].kind = i % 2 ? Kind::hcp : Kind::roughness;
+    for (auto& m : s.ff.material) m = s.ff.material[0];
+    s.prepare();
+    s.advance(200);
+    const ContactGroupCounts c = count_contact_groups(s.p, s.pairs, s.ws);
+    const auto names = observable_names();
+    const auto row = sample_observables(s.time(), s.step, s.p, s.pairs, s.ws, s.sets, s.observe);
+    const auto at = [&](const std::string& name) {
+        return row[std::find(names.begin(), names.end(), name) - names.begin()];
+    };
+    EXPECT_GT(c[1].sticking, 0);
+    EXPECT_GT(c[2].sticking, 0);
+    EXPECT_EQ(c[0].slipping + c[3].slipping, at("slipping"));
+    EXPECT_EQ(c[0].sticking + c[3].sticking, at("sticking"));
+    for (int g = 0; g < contact_group_count; ++g) {
+        const double r = at("slip_stick_ratio_" + std::string(contact_group_names[g]));
+        EXPECT_TRUE(r == c[g].ratio() || (std::isnan(r) && std::isnan(c[g].ratio())));
+    }
+}
+
+// Known forces on the two observed sets give the stresses from each side; a layer of gouge
+// centres at known heights its thickness.
+TEST(Observables, TheSubstratesStressesAndTheGougeThicknessAsDefined) {
+    Particles p = resting(4);  // 0..3 gouge, 4 a block particle
+    for (Index i = 0; i < 4; ++i) p.x(1, i) = static_cast<double>(i);  // Y = 0, 1, 2, 3
+    p.group[4].kind = Kind::hcp;
+    p.x(1, 4) = 100.0;  // not gouge: outside the thickness
+    // sd of 0, 1, 2, 3 = sqrt(1.25): sqrt(12 * 1.25) = sqrt(15), plus 2 x the radius 0.5
+    EXPECT_NEAR(gouge_layer_thickness(p), std::sqrt(15.0) + 1.0, 1e-14);
+    std::vector<BoundarySet> sets(2);
+    sets[0].members = {4};  // the driver's sheet: F = (-3, 8, 0)
+    sets[1].members = {0};  // the substrate's: F = (3, -8, 0)
+    sets[0].x0 = sets[1].x0 = Mat3X::Zero(3, 1);
+    p.f.col(4) = Vec3(-3, 8, 0);
+    p.f.col(0) = Vec3(3, -8, 0);
+    ObservableConfig cfg{0, 1, 2.0};
+    const auto names = observable_names();
+    const auto row = sample_observables(0.0, 0, p, PairList{}, ForceWorkspace{}, sets, cfg);
+    const auto at = [&](const std::string& name) {
+        return row[std::find(names.begin(), names.end(), name) - names.begin()];
+    };
+    EXPECT_EQ(at("shear_stress"), 1.5);
+    EXPECT_EQ(at("normal_stress"), 4.0);
+    EXPECT_EQ(at("substrate_shear_stress"), 1.5);
+    EXPECT_EQ(at("substrate_normal_stress"), 4.0);
+    EXPECT_EQ(at("mu"), 0.375);
+    EXPECT_EQ(row.size(), names.size());
 }
 
 }  // namespace
