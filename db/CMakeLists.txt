@@ -10,6 +10,6 @@ endforeach()
 string(APPEND body "    };\n    return all;\n}\n}  // namespace gouge::db\n")
 file(GENERATE OUTPUT ${migrations_cpp} CONTENT "${body}")
 
-add_library(gouge_db STATIC sqlite.cpp store.cpp ${migrations_cpp})
+add_library(gouge_db STATIC sqlite.cpp store.cpp readings.cpp ${migrations_cpp})
 target_include_directories(gouge_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gouge_db PUBLIC gouge_solver SQLite::SQLite3 PRIVATE gouge_warnings)

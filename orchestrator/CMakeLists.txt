@@ -10,6 +10,12 @@ add_library(gouge_orchestrator STATIC
     measure/thresholds.cpp
     measure/compare.cpp
     measure/slips.cpp
+    measure/readings.cpp
+    measure/energy_readings.cpp
+    measure/power_law.cpp
+    measure/reading_tables.cpp
+    measure/energy_exponents.cpp
+    measure/fill_readings.cpp
     farm/executor.cpp
     farm/local_farm.cpp
     farm/mpi_farm.cpp
@@ -27,6 +33,6 @@ target_include_directories(gouge_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(gouge_orchestrator PUBLIC gouge_solver gouge_db MPI::MPI_CXX
     PRIVATE gouge_warnings)
 
-add_executable(campaign app/campaign.cpp app/report_command.cpp)
+add_executable(campaign app/campaign.cpp app/report_command.cpp app/readings_command.cpp)
 target_link_libraries(campaign PRIVATE gouge_orchestrator CLI11::CLI11 gouge_warnings)
 set_target_properties(campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -2,6 +2,7 @@
 // errors to exit codes (0 ok, 1 run failed, 2 bad input).
 
 #include "app/campaign_folder.hpp"
+#include "app/readings_command.hpp"
 #include "app/report_command.hpp"
 #include "campaign/spec.hpp"
 #include "core/errors.hpp"
@@ -147,6 +148,7 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
     }
     std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.not_run
               << " not run\n";
+    fill_folder_readings(layout.dir, std::cerr);
     if (o.failed > 0 || o.not_run > 0)
         std::cerr << "[info] once the cause is fixed, `campaign resume " << layout.dir
                   << "` retries the failed runs and continues\n";
@@ -245,6 +247,8 @@ int print_query(const std::string& dir, const std::string& what, std::optional<d
                       << migrated.schema_version() << "\n";
         }
     }
+    if (sql.empty() && is_reading_table(what))
+        return print_reading_query(dir, what, pressure, format, folder_in_use(plan::Layout{dir}));
     db::Connection c(db_of(dir), true);
     db::Table t;
     if (!sql.empty())
@@ -263,7 +267,8 @@ int print_query(const std::string& dir, const std::string& what, std::optional<d
     else
         throw ConfigError(
             "campaign query: unknown table '" + what +
-            "' (expected friction-drops, energies, thresholds, clock-advance, runs, or --sql)");
+            "' (expected friction-drops, energies, thresholds, clock-advance, runs, mu-readings, "
+            "rs-groups, energy-exponents, or --sql)");
     std::cout << db::format_table(t, format);
     return 0;
 }
@@ -315,7 +320,8 @@ void add_reading_commands(CLI::App& app, CommandLine& cl) {
     cl.query = app.add_subcommand("query", "tables from the results database");
     cl.query->add_option("dir", cl.dir, "campaign folder")->required();
     cl.query->add_option("table", cl.what,
-                         "friction-drops (default), energies, thresholds, clock-advance, runs");
+                         "friction-drops (default), energies, thresholds, clock-advance, runs, "
+                         "mu-readings, rs-groups, energy-exponents");
     cl.query->add_option("--pressure", cl.pressure, "only this confining pressure (MPa)");
     cl.query->add_option("--format", cl.format, "table, csv or json")
         ->check(CLI::IsMember({"table", "csv", "json"}));

@@ -41,7 +41,7 @@ TEST(Store, MigratesASchemaOneDatabaseKeepingItsRows) {
                "VALUES ('old', 1.96, 2.06, 0.3, 0.02, 0.01, 120, 1e-6, 1e-5);");
     }
     db::Store store(path);
-    EXPECT_EQ(store.schema_version(), 3);
+    EXPECT_EQ(store.schema_version(), 4);
     EXPECT_EQ(store.schema_version(), static_cast<int>(db::migrations().size()));
 
     db::RunRow twin;
@@ -77,7 +77,7 @@ TEST(Store, MigratesASchemaOneDatabaseKeepingItsRows) {
 
     // A second open finds nothing to migrate.
     db::Store again(path);
-    EXPECT_EQ(again.schema_version(), 3);
+    EXPECT_EQ(again.schema_version(), 4);
     fs::remove_all(dir);
 }
 
