@@ -13,11 +13,19 @@ _TABLES = {
     "fork_points": "SELECT * FROM fork_points",
     "measures": "SELECT * FROM measures",
 }
+# The readings tables (schema 4): absent from an older database, read as empty there.
+_READING_TABLES = {
+    "mu_readings": "SELECT * FROM mu_readings",
+    "rs_group_readings": "SELECT * FROM rs_group_readings",
+    "energy_readings": "SELECT * FROM energy_readings",
+}
 _RUN_COLUMNS = ["id", "kind", "pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin",
                 "parent", "state", "steps", "particles", "output"]
 _RUN_CONDITIONS = ["pressure_mpa", "t_prime", "amplitude", "twin"]
 # `campaign query --format json` gives objects with sorted keys: the conditions of a row lead.
-_QUERY_LEAD = ["pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin", "measure"]
+_QUERY_LEAD = ["pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin", "measure",
+               "phase", "reading", "contact_group", "k_series", "background", "thickness", "span",
+               "selection"]
 
 
 def _frame(rows, first=()):
@@ -44,6 +52,9 @@ class Campaign:
             con = sqlite3.connect("file:%s?mode=ro" % self.db_path, uri=True, timeout=30)
             try:
                 self._rows = {name: self._read(con, sql) for name, sql in _TABLES.items()}
+                have = {r[0] for r in con.execute("SELECT name FROM sqlite_master")}
+                self._rows.update({name: self._read(con, sql) if name in have else []
+                                   for name, sql in _READING_TABLES.items()})
             finally:
                 con.close()
         except sqlite3.Error as e:
@@ -57,11 +68,14 @@ class Campaign:
         return [dict(zip(names, r)) for r in cur.fetchall()]
 
     def records(self, table):
-        """The rows of a database table (campaigns, runs, fork_points, measures) as plain dicts,
-        NULL as None: for code that wants None rather than pandas' NaN."""
+        """The rows of a database table (campaigns, runs, fork_points, measures, and the readings
+        mu_readings, rs_group_readings, energy_readings) as plain dicts, NULL as None: for code
+        that wants None rather than pandas' NaN. The readings are as filled when the folder was
+        read (`campaign query` fills them; the methods below ask it)."""
         if table not in self._rows:
             raise BadInput("%s: no table '%s' (expected one of %s)"
-                           % (self.db_path, table, ", ".join(_TABLES)))
+                           % (self.db_path, table, ", ".join(list(_TABLES) +
+                                                             list(_READING_TABLES))))
         return [dict(r) for r in self._rows[table]]
 
     # --- the database's tables ----------------------------------------------------------------
@@ -102,6 +116,23 @@ class Campaign:
 
     def clock_advance(self, pressure=None):
         return self.query("clock-advance", pressure)
+
+    # The readings beside the measures (docs/reference/database.md, "Readings"); `campaign query`
+    # fills them from the run files first when no campaign is running in the folder.
+    def mu_readings(self, pressure=None):
+        """Per reference: mu read four ways in the loading phase and the steady state, whether
+        the paper's definition supports each and whether it is offered."""
+        return self.query("mu-readings", pressure)
+
+    def rs_groups(self, pressure=None):
+        """Per pressure, interaction group and amplitude: the median peak excess of R_s over the
+        control, and the twins' floor."""
+        return self.query("rs-groups", pressure)
+
+    def energy_exponents(self, pressure=None):
+        """Per reading of E and selection of events: the exponent b of E ~ dtau^b, its standard
+        error, and E's threshold amplitude per pressure."""
+        return self.query("energy-exponents", pressure)
 
     # --- runs -------------------------------------------------------------------------------
     def run(self, run_id):

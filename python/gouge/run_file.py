@@ -6,10 +6,13 @@ import numpy as np
 
 from gouge.errors import RunFileError
 
-# The series a run file holds (kinetic_energy_bulk from run-file format version 3 on).
+# The series a run file holds (kinetic_energy_bulk from run-file format version 3 on, the
+# substrate's stresses, the gouge thickness and the per-group slip/stick ratios from version 5).
 SERIES = ("time", "step", "mu", "shear_stress", "normal_stress", "kinetic_energy",
           "slip_stick_ratio", "slipping", "sticking", "contacts", "thickness", "drive_x", "drive_y",
-          "kinetic_energy_bulk")
+          "kinetic_energy_bulk", "substrate_shear_stress", "substrate_normal_stress",
+          "gouge_thickness", "slip_stick_ratio_gouge_gouge", "slip_stick_ratio_gouge_hcp",
+          "slip_stick_ratio_gouge_roughness", "slip_stick_ratio_gouge_block")
 
 # /state/group: what each particle belongs to.
 GROUPS = {0: "gouge", 1: "substrate_hcp", 2: "substrate_roughness", 3: "driver_hcp",

@@ -67,6 +67,29 @@ class Tables(unittest.TestCase):
         self.assertEqual(set(t["measure"]), {"friction_deficit", "energy_release"})
         self.assertEqual(len(self.c.thresholds(pressure=4)), 0)
 
+    def test_the_readings_are_the_cli_rows(self):
+        for table, frame in (("mu-readings", self.c.mu_readings()),
+                             ("rs-groups", self.c.rs_groups()),
+                             ("energy-exponents", self.c.energy_exponents())):
+            rows = cli_rows(table)
+            self.assertEqual(len(frame), len(rows), table)
+            self.assertGreater(len(rows), 0, table)
+            self.assertEqual(set(frame.columns), set(rows[0].keys()), table)
+        mu = self.c.mu_readings().set_index(["phase", "reading"])
+        self.assertEqual(set(mu.index.get_level_values("reading")),
+                         {"driver", "mean_normal", "sum_normal", "substrate"})
+        # dividing by both normal stresses added halves the reading over their mean, sample by
+        # sample
+        self.assertAlmostEqual(mu.loc[("steady", "sum_normal"), "mean"],
+                               0.5 * mu.loc[("steady", "mean_normal"), "mean"], places=12)
+        self.assertEqual(mu.loc[("steady", "sum_normal"), "supported"], 0)
+        # the tables the query filled, as records of a folder read again
+        again = gouge.Campaign(FOLDER)
+        self.assertEqual(len(again.records("mu_readings")), 8)
+        perturbed = self.c.runs().query("kind == 'perturbed'")
+        self.assertEqual(len(again.records("rs_group_readings")), 5 * len(perturbed))
+        self.assertEqual(len(again.records("energy_readings")), 24 * len(perturbed))
+
     def test_a_reference_series_and_state(self):
         r = self.c.reference(40)
         self.assertEqual(r.row["kind"], "reference")
