@@ -6,21 +6,6 @@ namespace gouge::db {
 
 namespace {
 
-Value finite(double v) {  // NULL for "not measured"
-    return std::isfinite(v) ? Value(v) : Value(nullptr);
-}
-
-Table collect(Statement& s) {
-    Table t;
-    for (int c = 0; c < s.columns(); ++c) t.columns.push_back(s.name(c));
-    while (s.step()) {
-        std::vector<Value> row;
-        for (int c = 0; c < s.columns(); ++c) row.push_back(s.value(c));
-        t.rows.push_back(std::move(row));
-    }
-    return t;
-}
-
 Value pressure_value(std::optional<double> pressure) {
     return pressure ? Value(*pressure) : Value(nullptr);
 }

@@ -25,6 +25,8 @@ Value opt(const std::optional<int>& v) {
 Value opt(const std::optional<std::string>& v) {
     return v ? Value(*v) : Value(nullptr);
 }
+}  // namespace
+
 Value finite(double v) {  // NULL for "not measured"
     return std::isfinite(v) ? Value(v) : Value(nullptr);
 }
@@ -39,8 +41,6 @@ Table collect(Statement& s) {
     }
     return t;
 }
-
-}  // namespace
 
 Store::Store(const std::string& path, bool read_only) : c_(path, read_only) {
     if (!read_only) {

@@ -116,6 +116,11 @@ struct Table {
     std::vector<std::vector<Value>> rows;
 };
 
+// For the statements of store.cpp and readings.cpp: a statement's rows as a Table, and a value
+// that is NULL when it was not measured (not finite).
+Table collect(Statement& s);
+Value finite(double v);
+
 Table query_friction_drops(Connection& c, std::optional<double> pressure);
 Table query_energies(Connection& c, std::optional<double> pressure);
 // Per perturbed run: pressure_mpa, vibration_index, t_prime, amplitude, twin, friction_deficit,

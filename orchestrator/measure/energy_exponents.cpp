@@ -3,6 +3,7 @@
 // E's threshold amplitude per pressure.
 #include "measure/power_law.hpp"
 #include "measure/reading_tables.hpp"
+#include "measure/table_values.hpp"
 #include "measure/thresholds.hpp"
 #include "measure/weakening.hpp"
 
@@ -14,15 +15,6 @@
 namespace gouge::measure {
 
 namespace {
-
-double number(const db::Value& v) {
-    if (const auto* d = std::get_if<double>(&v)) return *d;
-    if (const auto* n = std::get_if<std::int64_t>(&v)) return static_cast<double>(*n);
-    return NAN;
-}
-db::Value finite(double v) {
-    return std::isfinite(v) ? db::Value(v) : db::Value(nullptr);
-}
 
 using Choice = std::array<std::string, 4>;  // k_series, background, thickness, span
 
@@ -84,12 +76,12 @@ void add_rows(db::Table& t, const Choice& c, const std::vector<Event>& events) {
             const PowerLawFit f = fit(events, p, above, floor);
             const auto th = std::isfinite(p) ? threshold.find(p) : threshold.end();
             const bool has = th != threshold.end();
-            t.rows.push_back({finite(p), c[0], c[1], c[2], c[3],
-                              std::string(above ? "above_floor" : "all"),
-                              static_cast<std::int64_t>(f.n), finite(f.b), finite(f.b_err),
-                              finite(f.r2), has ? finite(th->second.floor) : db::Value(nullptr),
-                              has && th->second.amplitude ? db::Value(*th->second.amplitude)
-                                                          : db::Value(nullptr)});
+            t.rows.push_back(
+                {db::finite(p), c[0], c[1], c[2], c[3], std::string(above ? "above_floor" : "all"),
+                 static_cast<std::int64_t>(f.n), db::finite(f.b), db::finite(f.b_err),
+                 db::finite(f.r2), has ? db::finite(th->second.floor) : db::Value(nullptr),
+                 has && th->second.amplitude ? db::Value(*th->second.amplitude)
+                                             : db::Value(nullptr)});
         }
 }
 
@@ -101,8 +93,7 @@ db::Table energy_exponent_table(const db::Table& rows) {
         const Choice c = {std::get<std::string>(r[6]), std::get<std::string>(r[7]),
                           std::get<std::string>(r[8]), std::get<std::string>(r[9])};
         by_choice[c].push_back({number(r[0]), static_cast<int>(number(r[1])), number(r[2]),
-                                number(r[3]), !std::holds_alternative<std::nullptr_t>(r[4]),
-                                number(r[5]), number(r[11])});
+                                number(r[3]), !is_null(r[4]), number(r[5]), number(r[11])});
     }
     db::Table t;
     t.columns = {"pressure_mpa", "k_series",  "background",  "thickness",

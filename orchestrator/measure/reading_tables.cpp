@@ -1,6 +1,7 @@
 #include "measure/reading_tables.hpp"
 
 #include "measure/readings.hpp"
+#include "measure/table_values.hpp"
 #include "measure/thresholds.hpp"
 #include "measure/weakening.hpp"
 
@@ -8,26 +9,6 @@
 #include <map>
 
 namespace gouge::measure {
-
-namespace {
-
-double number(const db::Value& v) {
-    if (const auto* d = std::get_if<double>(&v)) return *d;
-    if (const auto* n = std::get_if<std::int64_t>(&v)) return static_cast<double>(*n);
-    return NAN;
-}
-std::string text(const db::Value& v) {
-    const auto* s = std::get_if<std::string>(&v);
-    return s ? *s : std::string();
-}
-db::Value finite(double v) {
-    return std::isfinite(v) ? db::Value(v) : db::Value(nullptr);
-}
-bool is_twin(const db::Value& v) {
-    return !std::holds_alternative<std::nullptr_t>(v);
-}
-
-}  // namespace
 
 db::Table mu_reading_table(const db::Table& rows) {
     db::Table t;
@@ -58,9 +39,10 @@ db::Table rs_group_table(const db::Table& rows) {
         // rs_excess_peak
         const auto key = std::make_pair(number(r[0]), text(r[5]));
         const double amplitude = number(r[3]), excess = number(r[7]);
-        if (is_twin(r[4]) && std::isfinite(excess))
+        const bool is_twin = !is_null(r[4]);
+        if (is_twin && std::isfinite(excess))
             twins[key].push_back(excess);
-        else if (!is_twin(r[4]) && amplitude > 0)
+        else if (!is_twin && amplitude > 0)
             by_amplitude[key][amplitude].push_back(excess);
     }
     db::Table t;
@@ -74,7 +56,7 @@ db::Table rs_group_table(const db::Table& rows) {
         for (const auto& [a, values] : amplitudes) {
             const double m = median(values);
             t.rows.push_back({key.first, key.second, a, static_cast<std::int64_t>(values.size()),
-                              finite(m), static_cast<std::int64_t>(v.size()), finite(floor),
+                              db::finite(m), static_cast<std::int64_t>(v.size()), db::finite(floor),
                               std::isfinite(floor) && std::isfinite(m)
                                   ? db::Value(static_cast<std::int64_t>(m > floor))
                                   : db::Value(nullptr)});

@@ -3,11 +3,13 @@
 
 #include "core/errors.hpp"
 #include "io/run_file.hpp"
+#include "observe/observables.hpp"
 #include "support/systems.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -131,13 +133,10 @@ TEST_F(CorruptFile, OlderVersionsAreReadWithoutWhatTheyDidNotHave) {
         H5Aclose(a);
         H5Fclose(f);
     };
-    const std::vector<std::string> added_in_5 = {"substrate_shear_stress",
-                                                 "substrate_normal_stress",
-                                                 "gouge_thickness",
-                                                 "slip_stick_ratio_gouge_gouge",
-                                                 "slip_stick_ratio_gouge_hcp",
-                                                 "slip_stick_ratio_gouge_roughness",
-                                                 "slip_stick_ratio_gouge_block"};
+    const auto names = observable_names();  // version 5 added the columns after the bulk K
+    const std::vector<std::string> added_in_5(
+        std::find(names.begin(), names.end(), "kinetic_energy_bulk") + 1, names.end());
+    ASSERT_EQ(added_in_5.size(), 7u);
     for (const std::string& c : added_in_5) {  // the same values, NaN where no ratio is defined
         const auto &read = v3.sim.series.column(c), &written = s.series.column(c);
         ASSERT_EQ(read.size(), written.size()) << c;
