@@ -148,7 +148,6 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
     }
     std::cerr << "[info] " << o.done << " runs done, " << o.failed << " failed, " << o.not_run
               << " not run\n";
-    fill_folder_readings(layout.dir, std::cerr);
     if (o.failed > 0 || o.not_run > 0)
         std::cerr << "[info] once the cause is fixed, `campaign resume " << layout.dir
                   << "` retries the failed runs and continues\n";
@@ -156,6 +155,7 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
         std::cerr << "[info] cost: " << o.particle_steps << " particle-steps; the naive campaign "
                   << "(every perturbed run sheared from the start) needs " << o.naive_particle_steps
                   << ": " << o.naive_particle_steps / o.particle_steps << "x more\n";
+    fill_folder_readings(layout.dir, std::cerr);
     return o.failed > 0 || o.not_run > 0 ? 1 : 0;
 }
 

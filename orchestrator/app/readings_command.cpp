@@ -6,6 +6,7 @@
 #include "measure/reading_tables.hpp"
 
 #include <iostream>
+#include <stdexcept>
 
 namespace gouge {
 
@@ -13,13 +14,24 @@ bool is_reading_table(const std::string& what) {
     return what == "mu-readings" || what == "rs-groups" || what == "energy-exponents";
 }
 
-void fill_folder_readings(const std::string& dir, std::ostream& log) {
+namespace {
+void fill_readings_of(const std::string& dir, std::ostream& log) {
     db::Store store(db_of(dir));
     const measure::FilledReadings n = measure::fill_readings(store, dir, log);
     if (n.references + n.perturbed + n.unreadable > 0)
         log << "[info] readings of " << n.references << " reference(s) and " << n.perturbed
             << " perturbed run(s) filled" << (n.unreadable ? ", " : "")
             << (n.unreadable ? std::to_string(n.unreadable) + " unreadable" : "") << "\n";
+}
+}  // namespace
+
+void fill_folder_readings(const std::string& dir, std::ostream& log) {
+    try {
+        fill_readings_of(dir, log);
+    } catch (const std::runtime_error& e) {
+        log << "[warn] the readings were not filled (" << e.what() << "); `campaign query " << dir
+            << " mu-readings` fills them\n";
+    }
 }
 
 int print_reading_query(const std::string& dir, const std::string& what,
@@ -28,7 +40,7 @@ int print_reading_query(const std::string& dir, const std::string& what,
         std::cerr << "[info] " << dir << " is being run: its readings are shown as filled so far "
                   << "(the rest once it is done)\n";
     else
-        fill_folder_readings(dir, std::cerr);
+        fill_readings_of(dir, std::cerr);
     db::Connection c(db_of(dir), true);
     db::Table t;
     if (what == "mu-readings")

@@ -13,7 +13,8 @@ namespace gouge {
 bool is_reading_table(const std::string& what);
 int print_reading_query(const std::string& dir, const std::string& what,
                         std::optional<double> pressure, const std::string& format, bool in_use);
-// Fills the readings of a folder this process writes (the end of `campaign run` / `resume`).
+// Fills the readings of a folder this process writes (the end of `campaign run` / `resume`). A
+// failure (a full disk) is a warning: the study's results stand, and a query fills them later.
 void fill_folder_readings(const std::string& dir, std::ostream& log);
 
 }  // namespace gouge

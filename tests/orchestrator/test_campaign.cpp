@@ -338,7 +338,7 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
     fs::create_directories(mnt);
     run_command("umount " + mnt.string());
     if (geteuid() != 0 ||
-        run_command("mount -t tmpfs -o size=1500k tmpfs " + mnt.string()).exit_code != 0)
+        run_command("mount -t tmpfs -o size=2000k tmpfs " + mnt.string()).exit_code != 0)
         GTEST_SKIP() << "cannot mount a small tmpfs here (needs root); full-disk test skipped";
     auto stray_tmp = [&] {
         int n = 0;
@@ -356,7 +356,9 @@ TEST_F(Campaign, AFullDiskStopsCleanlyAndAResumeAfterFreeingSpaceGivesTheSameTab
     EXPECT_EQ(stray_tmp(), 0);
     EXPECT_FALSE(fs::exists(mnt / "x.h5"));
 
-    run_command("mount -o remount,size=1500k " + mnt.string());
+    // Room for the consolidation but not for the reference's checkpoints (21 series columns since
+    // run files of version 5), with the database still writable to record the failure.
+    run_command("mount -o remount,size=2000k " + mnt.string());
     const std::string dir = (mnt / "study").string();
     const CommandResult r =
         run_command(bin + " run " + smoke + " --workdir " + dir + " --threads-per-run 1");
