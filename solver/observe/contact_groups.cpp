@@ -9,23 +9,40 @@ double SlipStickCount::ratio() const {
                         : std::numeric_limits<double>::quiet_NaN();
 }
 
-ContactGroupCounts count_contact_groups(const Particles& p, const PairList& pairs,
-                                        const ForceWorkspace& ws) {
-    // Integer counts per ordered pair of kinds (exact in any order), then folded into groups.
-    std::array<std::int64_t, kind_count * kind_count> slipping{}, touching{};
-    ContactGroupCounts out{};
-    if (static_cast<Index>(ws.pair_state.size()) != pairs.pair_count() ||
-        pairs.start.size() != static_cast<size_t>(p.size()) + 1)
-        return out;
-    for (Index i = 0; i < p.size(); ++i) {
-        const int ki = static_cast<int>(p.group[i].kind);
-        for (Index k = pairs.owner_begin(i); k < pairs.owner_end(i); ++k) {
-            const PairState s = ws.pair_state[k];
-            const int row = ki * kind_count + static_cast<int>(p.group[pairs.partner[k]].kind);
-            touching[row] += s != PairState::apart;
-            slipping[row] += s == PairState::slipping;
-        }
+ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws) {
+    ContactCounts c;
+    const Index np = pairs.pair_count();
+    if (static_cast<Index>(ws.pair_state.size()) != np ||
+        static_cast<Index>(pairs.material.size()) != np)
+        return c;
+    const PairState* state = ws.pair_state.data();
+    const std::uint8_t* row = pairs.material.data();
+    for (Index k = 0; k < np; ++k) {
+        c.touching[row[k]] += state[k] != PairState::apart;
+        c.slipping[row[k]] += state[k] == PairState::slipping;
     }
+    return c;
+}
+
+std::int64_t ContactCounts::contacts() const {
+    std::int64_t n = 0;
+    for (std::int64_t t : touching) n += t;
+    return n;
+}
+
+SlipStickCount ContactCounts::with_gouge() const {
+    SlipStickCount c;
+    for (int a = 0; a < kind_count; ++a)
+        for (int b = 0; b < kind_count; ++b) {
+            if (a != static_cast<int>(Kind::gouge) && b != static_cast<int>(Kind::gouge)) continue;
+            const int r = material_row(static_cast<Kind>(a), static_cast<Kind>(b));
+            c.slipping += slipping[r];
+            c.sticking += touching[r] - slipping[r];
+        }
+    return c;
+}
+
+ContactGroupCounts ContactCounts::groups() const {
     const auto fold = [&](Kind other) {
         const int a = material_row(Kind::gouge, other), b = material_row(other, Kind::gouge);
         SlipStickCount c;
@@ -33,6 +50,7 @@ ContactGroupCounts count_contact_groups(const Particles& p, const PairList& pair
         c.sticking = touching[a] + (a != b ? touching[b] : 0) - c.slipping;
         return c;
     };
+    ContactGroupCounts out;
     out[0] = fold(Kind::gouge);
     out[1] = fold(Kind::hcp);
     out[2] = fold(Kind::roughness);

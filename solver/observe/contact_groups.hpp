@@ -1,16 +1,16 @@
 #pragma once
 // Slipping and sticking contacts per interaction group, as ESyS-Particle counts them: one count per
 // pair of particle kinds that touch gouge. A touching pair at its Coulomb cap on the step
-// (PairState::slipping) slips; any other touching pair sticks (an unknown state too, as in the
-// mixed count of observables.hpp). The group comes from the two particles' kinds.
+// (PairState::slipping) slips; any other touching pair sticks (an unknown state too). The group of
+// a pair is its two particles' kinds, which its material row is (neighbor/pair_list.hpp).
 //
 //   gouge_gouge      gouge with gouge
 //   gouge_hcp        gouge with a block's HCP sheet
 //   gouge_roughness  gouge with a block's roughness layer
 //   gouge_block      gouge with either (the sum of the two above)
+// The mixed count of the series (observables.hpp) is gouge_gouge + gouge_block.
 
 #include "contact/force_field.hpp"
-#include "core/particles.hpp"
 #include "neighbor/pair_list.hpp"
 
 #include <array>
@@ -31,9 +31,15 @@ struct SlipStickCount {
 
 using ContactGroupCounts = std::array<SlipStickCount, contact_group_count>;
 
-// Over the pairs of `pairs` with the state of `ws.pair_state`; all zero when the state does not
-// match the list (no evaluation yet).
-ContactGroupCounts count_contact_groups(const Particles& p, const PairList& pairs,
-                                        const ForceWorkspace& ws);
+// Touching and slipping pairs per ordered pair of kinds (the material row), over the pairs of
+// `pairs` with the state of `ws.pair_state`: integer counts, exact in any order, in one pass. All
+// zero when the state does not match the list (no evaluation yet).
+struct ContactCounts {
+    std::array<std::int64_t, kind_count * kind_count> touching{}, slipping{};
+    std::int64_t contacts() const;      // every touching pair
+    SlipStickCount with_gouge() const;  // the pairs with a gouge particle
+    ContactGroupCounts groups() const;  // per interaction group
+};
+ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws);
 
 }  // namespace gouge

@@ -163,32 +163,15 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
         sigma_substrate = -f[1] / cfg.area;
     }
     // Touching pairs, and among those with a gouge particle the slipping and the sticking ones
-    // (an unknown state counts as sticking). Integer counts: exact in any order, so one
-    // branch-free pass over the pairs; a pair's material row says whether it touches gouge.
-    std::int64_t slipping = 0, sticking = 0, contacts = 0;
-    const Index np = pairs.pair_count();
-    if (static_cast<Index>(ws.pair_state.size()) == np &&
-        static_cast<Index>(pairs.material.size()) == np) {
-        std::array<std::uint8_t, kind_count * kind_count> with_gouge{};
-        for (int a = 0; a < kind_count; ++a) {
-            with_gouge[material_row(Kind::gouge, static_cast<Kind>(a))] = 1;
-            with_gouge[material_row(static_cast<Kind>(a), Kind::gouge)] = 1;
-        }
-        const PairState* state = ws.pair_state.data();
-        const std::uint8_t* row = pairs.material.data();
-        for (Index k = 0; k < np; ++k) {
-            const int s = static_cast<int>(state[k]);
-            const int touching = s != static_cast<int>(PairState::apart);
-            const int gouge = touching & with_gouge[row[k]];
-            const int slips = s == static_cast<int>(PairState::slipping);
-            contacts += touching;
-            slipping += gouge & slips;
-            sticking += gouge & (1 - slips);
-        }
-    }
+    // (an unknown state counts as sticking), in all and per interaction group: integer counts per
+    // pair of kinds, exact in any order, from one branch-free pass over the pairs.
+    const ContactCounts counts = count_contacts(pairs, ws);
+    const SlipStickCount gouge = counts.with_gouge();
+    const std::int64_t slipping = gouge.slipping, sticking = gouge.sticking;
+    const std::int64_t contacts = counts.contacts();
     const double ratio = sticking > 0 ? static_cast<double>(slipping) / sticking : nan;
     const GougeKineticEnergy k = gouge_kinetic_energies(p);
-    const ContactGroupCounts groups = count_contact_groups(p, pairs, ws);
+    const ContactGroupCounts groups = counts.groups();
     return {t,
             static_cast<double>(step),
             mu,

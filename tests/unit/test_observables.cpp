@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace gouge {
@@ -92,20 +93,23 @@ TEST(KineticEnergy, TheBulkIsAColumnOfTheSeries) {
     EXPECT_NE(std::find(names.begin(), names.end(), "kinetic_energy_bulk"), names.end());
 }
 
-// Particles 0, 1 gouge; 2 hcp; 3 roughness. Pairs (owner < partner) with hand-set states:
+// Particles 0, 1 gouge; 2 hcp; 3 roughness. Pairs (owner < partner) with hand-set states, their
+// material rows those of their kinds:
 //   0-1 slipping, 0-2 sticking, 0-3 slipping, 1-2 unknown (counts as sticking), 1-3 apart,
 //   2-3 slipping (no gouge: in no group).
 TEST(ContactGroups, HandSetPairStatesGiveTheirCountsPerGroup) {
-    Particles p = resting(3);
-    p.group[2].kind = Kind::hcp;
-    p.group[3].kind = Kind::roughness;
+    const Kind kind[] = {Kind::gouge, Kind::gouge, Kind::hcp, Kind::roughness};
     PairList pairs;
     pairs.start = {0, 3, 5, 6, 6};
     pairs.partner = {1, 2, 3, 2, 3, 3};
+    pairs.owner = {0, 0, 0, 1, 1, 2};
+    for (size_t k = 0; k < pairs.partner.size(); ++k)
+        pairs.material.push_back(material_row(kind[pairs.owner[k]], kind[pairs.partner[k]]));
     ForceWorkspace ws;
     ws.pair_state = {PairState::slipping, PairState::sticking, PairState::slipping,
                      PairState::unknown,  PairState::apart,    PairState::slipping};
-    const ContactGroupCounts c = count_contact_groups(p, pairs, ws);
+    const ContactCounts counts = count_contacts(pairs, ws);
+    const ContactGroupCounts c = counts.groups();
     const auto group = [&](ContactGroup g) { return c[static_cast<int>(g)]; };
     EXPECT_EQ(group(ContactGroup::gouge_gouge).slipping, 1);
     EXPECT_EQ(group(ContactGroup::gouge_gouge).sticking, 0);
@@ -118,26 +122,42 @@ TEST(ContactGroups, HandSetPairStatesGiveTheirCountsPerGroup) {
     EXPECT_EQ(group(ContactGroup::gouge_block).slipping, 1);
     EXPECT_EQ(group(ContactGroup::gouge_block).sticking, 2);
     EXPECT_EQ(group(ContactGroup::gouge_block).ratio(), 0.5);
+    EXPECT_EQ(counts.contacts(), 5);  // all but the open pair, block-block included
+    EXPECT_EQ(counts.with_gouge().slipping, 2);
+    EXPECT_EQ(counts.with_gouge().sticking, 2);
     ws.pair_state.pop_back();  // a state that does not match the list: no counts
-    EXPECT_EQ(count_contact_groups(p, pairs, ws)[0].slipping, 0);
+    EXPECT_EQ(count_contacts(pairs, ws).contacts(), 0);
 }
 
-// The groups split the mixed count of the series: gouge-gouge + gouge-block = all with gouge.
-TEST(ContactGroups, TheGroupsOfASheetedPackingAddUpToTheMixedCount) {
+// On a sheared packing with both kinds of block particle, the groups are those a count over the
+// particles' own kinds gives, and they split the mixed count of the series.
+TEST(ContactGroups, TheGroupsOfAShearedPackingAreThoseOfTheParticlesKinds) {
     Simulation s = test::sheared_packing(8, 4);
     for (Index i = 0; i < s.p.size(); ++i)  // a block layer at the bottom, half hcp half roughness
         if (s.p.x(1, i) < 2.0) s.p.group[i].kind = i % 2 ? Kind::hcp : Kind::roughness;
     for (auto& m : s.ff.material) m = s.ff.material[0];
     s.prepare();
     s.advance(200);
-    const ContactGroupCounts c = count_contact_groups(s.p, s.pairs, s.ws);
+    std::array<SlipStickCount, 3> by_kind{};  // gouge with gouge, hcp, roughness
+    for (Index i = 0; i < s.p.size(); ++i)
+        for (Index k = s.pairs.owner_begin(i); k < s.pairs.owner_end(i); ++k) {
+            const PairState st = s.ws.pair_state[k];
+            const Kind a = s.p.group[i].kind, b = s.p.group[s.pairs.partner[k]].kind;
+            if (st == PairState::apart || (a != Kind::gouge && b != Kind::gouge)) continue;
+            SlipStickCount& c = by_kind[static_cast<int>(a == Kind::gouge ? b : a)];
+            (st == PairState::slipping ? c.slipping : c.sticking) += 1;
+        }
+    const ContactGroupCounts c = count_contacts(s.pairs, s.ws).groups();
+    for (int g = 0; g < 3; ++g) {
+        EXPECT_EQ(c[g].slipping, by_kind[g].slipping) << contact_group_names[g];
+        EXPECT_EQ(c[g].sticking, by_kind[g].sticking) << contact_group_names[g];
+        EXPECT_GT(c[g].sticking, 0) << contact_group_names[g];
+    }
     const auto names = observable_names();
     const auto row = sample_observables(s.time(), s.step, s.p, s.pairs, s.ws, s.sets, s.observe);
     const auto at = [&](const std::string& name) {
         return row[std::find(names.begin(), names.end(), name) - names.begin()];
     };
-    EXPECT_GT(c[1].sticking, 0);
-    EXPECT_GT(c[2].sticking, 0);
     EXPECT_EQ(c[0].slipping + c[3].slipping, at("slipping"));
     EXPECT_EQ(c[0].sticking + c[3].sticking, at("sticking"));
     for (int g = 0; g < contact_group_count; ++g) {
