@@ -40,7 +40,7 @@ int print_reading_query(const std::string& dir, const std::string& what,
         std::cerr << "[info] " << dir << " is being run: its readings are shown as filled so far "
                   << "(the rest once it is done)\n";
     else
-        fill_readings_of(dir, std::cerr);
+        fill_folder_readings(dir, std::cerr);  // a folder it cannot write: what is there
     db::Connection c(db_of(dir), true);
     db::Table t;
     if (what == "mu-readings")
