@@ -13,16 +13,22 @@ _TABLES = {
     "fork_points": "SELECT * FROM fork_points",
     "measures": "SELECT * FROM measures",
 }
-# Tables of later schemas: empty in a database from before them (schema 4: regimes).
+# Tables of later schemas: empty in a database from before them (schema 4: regimes; schema 5:
+# the readings beside the measures).
 _OPTIONAL_TABLES = {
     "regimes": "SELECT r.pressure_mpa, r.velocity, g.* FROM regimes g "
                "JOIN runs r ON r.id = g.reference_id ORDER BY r.pressure_mpa, r.velocity",
+    "mu_readings": "SELECT * FROM mu_readings",
+    "rs_group_readings": "SELECT * FROM rs_group_readings",
+    "energy_readings": "SELECT * FROM energy_readings",
 }
 _RUN_COLUMNS = ["id", "kind", "pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin",
                 "parent", "state", "steps", "particles", "output"]
 _RUN_CONDITIONS = ["pressure_mpa", "t_prime", "amplitude", "twin"]
 # `campaign query --format json` gives objects with sorted keys: the conditions of a row lead.
-_QUERY_LEAD = ["pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin", "measure"]
+_QUERY_LEAD = ["pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin", "measure",
+               "phase", "reading", "contact_group", "k_series", "background", "thickness", "span",
+               "selection"]
 
 
 def _frame(rows, first=()):
@@ -65,11 +71,14 @@ class Campaign:
         return [dict(zip(names, r)) for r in cur.fetchall()]
 
     def records(self, table):
-        """The rows of a database table (campaigns, runs, fork_points, measures) as plain dicts,
-        NULL as None: for code that wants None rather than pandas' NaN."""
+        """The rows of a database table (campaigns, runs, fork_points, measures, and the readings
+        mu_readings, rs_group_readings, energy_readings) as plain dicts, NULL as None: for code
+        that wants None rather than pandas' NaN. The readings are as filled when the folder was
+        read (`campaign query` fills them; the methods below ask it)."""
         if table not in self._rows:
             raise BadInput("%s: no table '%s' (expected one of %s)"
-                           % (self.db_path, table, ", ".join(_TABLES)))
+                           % (self.db_path, table, ", ".join(list(_TABLES) +
+                                                             list(_READING_TABLES))))
         return [dict(r) for r in self._rows[table]]
 
     # --- the database's tables ----------------------------------------------------------------
@@ -127,6 +136,23 @@ class Campaign:
                     "vibration_times" not in spec:
                 return True
         return False
+
+    # The readings beside the measures (docs/reference/database.md, "Readings"); `campaign query`
+    # fills them from the run files first when no campaign is running in the folder.
+    def mu_readings(self, pressure=None):
+        """Per reference: mu read four ways in the loading phase and the steady state, whether
+        the paper's definition supports each and whether it is offered."""
+        return self.query("mu-readings", pressure)
+
+    def rs_groups(self, pressure=None):
+        """Per pressure, interaction group and amplitude: the median peak excess of R_s over the
+        control, and the twins' floor."""
+        return self.query("rs-groups", pressure)
+
+    def energy_exponents(self, pressure=None):
+        """Per reading of E and selection of events: the exponent b of E ~ dtau^b, its standard
+        error, and E's threshold amplitude per pressure."""
+        return self.query("energy-exponents", pressure)
 
     # --- runs -------------------------------------------------------------------------------
     def run(self, run_id):

@@ -136,7 +136,7 @@ TEST(RegimeMapStore, MigratingASchemaThreeDatabaseFillsTheSpeedsOfItsReferences)
                "('con', 1, 'consolidate', 40, 'done', '{}');");
     }
     db::Store store(path);
-    EXPECT_EQ(store.schema_version(), 4);
+    EXPECT_EQ(store.schema_version(), 5);
     const auto ref = store.run("ref");
     ASSERT_TRUE(ref && ref->velocity);
     EXPECT_DOUBLE_EQ(*ref->velocity, 0.004);
