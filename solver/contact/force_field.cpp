@@ -1,12 +1,14 @@
 #include "contact/force_field.hpp"
 
 #include "contact/pair_batch.hpp"
+#include "contact/pair_scatter_avx2.hpp"
 #include "core/thread_share.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 namespace gouge {
@@ -67,38 +69,46 @@ std::pair<Index, Index> owner_range(const PairList& pairs, Index n) {
 // pairs costs nothing.)
 
 // The distance test of pairs [k0, k0 + count): the touching ones go into the batch (their
-// separation and radii with them), the open ones are marked apart. A pair that was touching at
-// the previous evaluation (or may have been: `unknown`) and is open now has its history and
-// partner share zeroed after the test loop (rare).
+// owners, partners, separation and radii with them). A pair that was touching at the previous
+// evaluation (or may have been: `unknown`) and is open now is marked apart and has its history
+// and partner share zeroed after the test loop (rare); any other open pair is apart already.
 [[gnu::noinline]] void select_touching(const Particles& p, PairList& pairs, Index k0, int count,
                                        PairBatch& b, ForceWorkspace& ws) {
-    const double* x = p.x.data();
-    Index opened[pair_batch_size];  // pairs that were (or may have been) touching and are open
+    const double* __restrict x = p.x.data();
+    const double* __restrict radius = p.radius.data();
+    const Index* __restrict owner = pairs.owner.data() + k0;
+    const Index* __restrict partner = pairs.partner.data() + k0;
+    const double* __restrict shift_x = pairs.shift_x.data() + k0;
+    const PairState* __restrict state = ws.pair_state.data() + k0;
+    int opened[pair_batch_size];  // pairs that were (or may have been) touching and are open
     int n = 0, m = 0;
     for (int q = 0; q < count; ++q) {
-        const Index k = k0 + q;
-        const Index i = pairs.owner[k], j = pairs.partner[k];
-        const double dx = x[3 * j] - x[3 * i] + pairs.shift_x[k];
-        const double dy = x[3 * j + 1] - x[3 * i + 1];
-        const double dz = x[3 * j + 2] - x[3 * i + 2];
-        const double ri = p.radius[i], rj = p.radius[j];
+        const Index i = owner[q], j = partner[q];
+        const double* xi = x + 3 * static_cast<std::ptrdiff_t>(i);
+        const double* xj = x + 3 * static_cast<std::ptrdiff_t>(j);
+        const double dx = xj[0] - xi[0] + shift_x[q];
+        const double dy = xj[1] - xi[1];
+        const double dz = xj[2] - xi[2];
+        const double ri = radius[i], rj = radius[j];
         const double sum = ri + rj;
-        const bool touching = dx * dx + dy * dy + dz * dz < sum * sum;  // as in evaluate_batch
-        b.k[n] = k;
+        const int touching = dx * dx + dy * dy + dz * dz < sum * sum;  // as in evaluate_batch
+        b.k[n] = k0 + q;
+        b.i[n] = i;
+        b.j[n] = j;
         b.dx[n] = dx;
         b.dy[n] = dy;
         b.dz[n] = dz;
         b.ri[n] = ri;
         b.rj[n] = rj;
-        n += touching ? 1 : 0;
+        n += touching;
         // Pairs that opened are listed the way touching ones are, by a count, not a jump: a
         // branch on "touching" or on the last state mispredicts on a real packing.
-        opened[m] = k;
-        m += static_cast<int>(!touching) & static_cast<int>(ws.pair_state[k] != PairState::apart);
-        ws.pair_state[k] = PairState::apart;  // a touching pair's state comes with the scatter
+        opened[m] = q;
+        m += (touching ^ 1) & static_cast<int>(state[q] != PairState::apart);
     }
     for (int r = 0; r < m; ++r) {  // rare
-        const Index k = opened[r];
+        const Index k = k0 + opened[r];
+        ws.pair_state[k] = PairState::apart;
         pairs.history[k] = ShearHistory{};
         if (!ws.direct) {
             ws.partner_force.col(k).setZero();
@@ -126,64 +136,95 @@ bool dashpots(const Materials& material, TwoGammas& out) {
 [[gnu::noinline]] void gather_dashpots(const Particles& p, const TwoGammas& two_gammas,
                                        const PairList& pairs, PairBatch& b) {
     for (int q = 0; q < b.count; ++q) {
-        const Index k = b.k[q];
-        const double inv = p.inv_mass[pairs.owner[k]] + p.inv_mass[pairs.partner[k]];
-        b.two_gamma[q] = two_gammas[pairs.material[k]];
+        const double inv = p.inv_mass[b.i[q]] + p.inv_mass[b.j[q]];
+        b.two_gamma[q] = two_gammas[pairs.material[b.k[q]]];
         b.m_star[q] = inv > 0.0 ? 1.0 / inv : 0.0;
     }
 }
 
 [[gnu::noinline]] void gather_batch(const Particles& p, const Materials& material,
                                     const PairList& pairs, PairBatch& b) {
-    const double* v = p.v.data();
-    const double* w = p.w.data();
+    const double* __restrict v = p.v.data();
+    const double* __restrict w = p.w.data();
+    const std::uint8_t* __restrict row = pairs.material.data();
+    const ShearHistory* __restrict history = pairs.history.data();
     for (int q = 0; q < b.count; ++q) {
         const Index k = b.k[q];
-        const Index i = pairs.owner[k], j = pairs.partner[k];
-        b.vx[q] = v[3 * i] - v[3 * j];
-        b.vy[q] = v[3 * i + 1] - v[3 * j + 1];
-        b.vz[q] = v[3 * i + 2] - v[3 * j + 2];
-        b.wix[q] = w[3 * i];
-        b.wiy[q] = w[3 * i + 1];
-        b.wiz[q] = w[3 * i + 2];
-        b.wjx[q] = w[3 * j];
-        b.wjy[q] = w[3 * j + 1];
-        b.wjz[q] = w[3 * j + 2];
-        const HookeCundallStrack& law = material[pairs.material[k]];
+        const std::ptrdiff_t ci = 3 * static_cast<std::ptrdiff_t>(b.i[q]);
+        const std::ptrdiff_t cj = 3 * static_cast<std::ptrdiff_t>(b.j[q]);
+        b.vx[q] = v[ci] - v[cj];
+        b.vy[q] = v[ci + 1] - v[cj + 1];
+        b.vz[q] = v[ci + 2] - v[cj + 2];
+        b.wix[q] = w[ci];
+        b.wiy[q] = w[ci + 1];
+        b.wiz[q] = w[ci + 2];
+        b.wjx[q] = w[cj];
+        b.wjy[q] = w[cj + 1];
+        b.wjz[q] = w[cj + 2];
+        const HookeCundallStrack& law = material[row[k]];
         b.kn[q] = law.kn;
         b.ks[q] = law.ks;
         b.mu_s[q] = law.mu_static;
         b.mu_d[q] = law.mu_dynamic;
-        const ShearHistory& h = pairs.history[k];
+        const ShearHistory& h = history[k];
         b.sx[q] = h.spring[0];
         b.sy[q] = h.spring[1];
         b.sz[q] = h.spring[2];
-        b.sliding[q] = h.sliding ? 1.0 : 0.0;
+        b.sliding[q] = static_cast<double>(h.sliding);  // 1.0 or 0.0, without a jump
     }
 }
 
+// Histories, states, partner shares and owner sums of the batch's pairs. On one thread
+// (`direct`) the partner's sum grows in pair order, as the gather's would; on several the share
+// is stored per pair.
+template <bool direct>
 [[gnu::noinline]] void scatter_batch(Particles& p, PairList& pairs, const PairBatch& b,
                                      ForceWorkspace& ws) {
-    for (int q = 0; q < b.count; ++q) {
+    double* __restrict f = p.f.data();
+    double* __restrict t = p.torque.data();
+    ShearHistory* __restrict history = pairs.history.data();
+    PairState* __restrict state = ws.pair_state.data();
+    double* __restrict share_f = direct ? ws.partner_sum_force.data() : ws.partner_force.data();
+    double* __restrict share_t = direct ? ws.partner_sum_torque.data() : ws.partner_torque.data();
+    int q = 0;
+#if defined(__AVX2__)
+    q = b.count / 4 * 4;  // four at a time; the rest below
+    avx2::scatter_batch<direct>(f, t, history, reinterpret_cast<std::uint8_t*>(state), share_f,
+                                share_t, q, b);
+#endif
+    for (; q < b.count; ++q) {
         const Index k = b.k[q];
-        ShearHistory& h = pairs.history[k];
+        ShearHistory& h = history[k];
         h.spring = Vec3(b.sx[q], b.sy[q], b.sz[q]);
         h.sliding = b.sliding[q] != 0.0;
-        ws.pair_state[k] = static_cast<PairState>(static_cast<std::uint8_t>(b.state[q]));
-        const Index i = pairs.owner[k];
-        const Vec3 share(-b.fx[q], -b.fy[q], -b.fz[q]);
-        const Vec3 share_torque(b.tjx[q], b.tjy[q], b.tjz[q]);
-        if (ws.direct) {  // one thread: the partner's sum grows in pair order, as the gather's
-                          // would
-            const Index j = pairs.partner[k];
-            ws.partner_sum_force.col(j) += share;
-            ws.partner_sum_torque.col(j) += share_torque;
+        state[k] = static_cast<PairState>(static_cast<std::uint8_t>(b.state[q]));
+        const std::ptrdiff_t cs = 3 * static_cast<std::ptrdiff_t>(direct ? b.j[q] : k);
+        double* __restrict sf = share_f + cs;
+        double* __restrict st = share_t + cs;
+        if constexpr (direct) {
+            sf[0] += -b.fx[q];
+            sf[1] += -b.fy[q];
+            sf[2] += -b.fz[q];
+            st[0] += b.tjx[q];
+            st[1] += b.tjy[q];
+            st[2] += b.tjz[q];
         } else {
-            ws.partner_force.col(k) = share;
-            ws.partner_torque.col(k) = share_torque;
+            sf[0] = -b.fx[q];
+            sf[1] = -b.fy[q];
+            sf[2] = -b.fz[q];
+            st[0] = b.tjx[q];
+            st[1] = b.tjy[q];
+            st[2] = b.tjz[q];
         }
-        p.f.col(i) += Vec3(b.fx[q], b.fy[q], b.fz[q]);
-        p.torque.col(i) += Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
+        const std::ptrdiff_t ci = 3 * static_cast<std::ptrdiff_t>(b.i[q]);
+        double* __restrict fi = f + ci;
+        double* __restrict ti = t + ci;
+        fi[0] += b.fx[q];
+        fi[1] += b.fy[q];
+        fi[2] += b.fz[q];
+        ti[0] += b.tix[q];
+        ti[1] += b.tiy[q];
+        ti[2] += b.tiz[q];
     }
 }
 
@@ -194,13 +235,11 @@ void pair_forces(Particles& p, const Materials& material, bool radius_scaling, P
         p.f.col(i).setZero();
         p.torque.col(i).setZero();
     }
-    if (ws.direct) {
-        ws.partner_sum_force.setZero();
-        ws.partner_sum_torque.setZero();
-    }
     TwoGammas two_gammas;
     const bool dashpot = dashpots(material, two_gammas);
-    PairBatch b{};
+    // One batch per thread for the whole run: zeroed once (then its padding lanes hold values of
+    // earlier batches, which are never read back), not at every evaluation.
+    static thread_local PairBatch b{};
     const Index end = pairs.owner_begin(hi);
     for (Index k0 = pairs.owner_begin(lo); k0 < end; k0 += pair_batch_size) {
         const int count = static_cast<int>(std::min<Index>(pair_batch_size, end - k0));
@@ -211,7 +250,7 @@ void pair_forces(Particles& p, const Materials& material, bool radius_scaling, P
             dashpot ? evaluate_batch<true, true>(dt, b) : evaluate_batch<true>(dt, b);
         else
             dashpot ? evaluate_batch<false, true>(dt, b) : evaluate_batch<false>(dt, b);
-        scatter_batch(p, pairs, b, ws);
+        ws.direct ? scatter_batch<true>(p, pairs, b, ws) : scatter_batch<false>(p, pairs, b, ws);
     }
 }
 
@@ -228,9 +267,9 @@ void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWor
         ws.partner_force.resize(3, np);
         ws.partner_torque.resize(3, np);
     }
-    if (direct && ws.partner_sum_force.cols() != n) {
-        ws.partner_sum_force.resize(3, n);
-        ws.partner_sum_torque.resize(3, n);
+    if (direct && ws.partner_sum_force.cols() != n) {  // zero; gather_particles leaves them so
+        ws.partner_sum_force.setZero(3, n);
+        ws.partner_sum_torque.setZero(3, n);
     }
     if (stale) ws.pair_state.assign(np, PairState::unknown);
     ws.sized_for = pairs.builds;
@@ -254,19 +293,21 @@ void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds,
 }
 
 void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, const Bonds& bonds,
-                      const PairList& pairs, const ForceWorkspace& ws) {
+                      const PairList& pairs, ForceWorkspace& ws) {
     // Stage by stage over the range, each stage a loop the compiler can vectorise; every
     // particle still sees the canonical order of additions: partner shares + own sum, bonds,
     // the walls in their order, the tether, damping.
     double* __restrict f = p.f.data();
     double* __restrict t = p.torque.data();
-    if (ws.direct) {
-        const double* __restrict psf = ws.partner_sum_force.data();
-        const double* __restrict pst = ws.partner_sum_torque.data();
+    if (ws.direct) {  // the partner sums are read and zeroed for the next evaluation
+        double* __restrict psf = ws.partner_sum_force.data();
+        double* __restrict pst = ws.partner_sum_torque.data();
 #pragma omp simd
         for (Index c = 3 * lo; c < 3 * hi; ++c) {
             f[c] = psf[c] + f[c];
             t[c] = pst[c] + t[c];
+            psf[c] = 0.0;
+            pst[c] = 0.0;
         }
     } else {
         for (Index i = lo; i < hi; ++i) {

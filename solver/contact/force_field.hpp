@@ -59,7 +59,8 @@ struct ForceField {
 struct ForceWorkspace {
     Mat3X partner_force;       // force on the partner j of each pair (several threads)
     Mat3X partner_torque;      // torque on the partner j (several threads)
-    Mat3X partner_sum_force;   // per particle: the sum of its partner shares (one thread)
+    Mat3X partner_sum_force;   // per particle: the sum of its partner shares (one thread; zero
+                               // between evaluations: the gather zeroes what it read)
     Mat3X partner_sum_torque;  // per particle (one thread)
     std::vector<PairState> pair_state;
     Mat3X bond_force;             // force on bond end i
@@ -82,8 +83,8 @@ void size_workspace(const PairList& pairs, const Bonds& bonds, Index n, ForceWor
 void pair_and_bond_phase(Particles& p, const ForceField& ff, const Bonds& bonds, PairList& pairs,
                          double dt, ForceWorkspace& ws);
 // Particles [lo, hi): partner shares + own sum, bonds, walls, tethers, damping, into p.f /
-// p.torque.
+// p.torque. On one thread it zeroes the partner sums it read, for the next pair phase.
 void gather_particles(Index lo, Index hi, Particles& p, const ForceField& ff, const Bonds& bonds,
-                      const PairList& pairs, const ForceWorkspace& ws);
+                      const PairList& pairs, ForceWorkspace& ws);
 
 }  // namespace gouge

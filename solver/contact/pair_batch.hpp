@@ -23,8 +23,9 @@ static_assert(pair_batch_size % pair_batch_lanes == 0);
 
 // Value-initialise (PairBatch b{}) so that the padding lanes start as zeros.
 struct PairBatch {
-    int count = 0;                         // touching pairs in this batch
-    alignas(64) Index k[pair_batch_size];  // their pair indices, ascending
+    int count = 0;                                             // touching pairs in this batch
+    alignas(64) Index k[pair_batch_size];                      // their pair indices, ascending
+    alignas(64) Index i[pair_batch_size], j[pair_batch_size];  // their owners and partners
     // inputs
     alignas(64) double dx[pair_batch_size], dy[pair_batch_size], dz[pair_batch_size],
         ri[pair_batch_size], rj[pair_batch_size];
