@@ -74,11 +74,12 @@ void put_event_readings(Connection& c, const std::string& run_id,
 }
 
 Table query_mu_reading_rows(Connection& c, std::optional<double> pressure) {
-    Statement s(c, "SELECT r.pressure_mpa, x.phase, x.reading, x.t_begin, x.t_end, x.samples, "
-                   "x.mean, x.p5, x.p95, x.in_range FROM runs r JOIN mu_readings x "
-                   "ON x.run_id = r.id WHERE r.kind = 'reference' "
-                   "AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
-                   "ORDER BY r.pressure_mpa, x.phase DESC, x.reading");
+    Statement s(
+        c, "SELECT r.pressure_mpa, r.velocity, x.phase, x.reading, x.t_begin, x.t_end, x.samples, "
+           "x.mean, x.p5, x.p95, x.in_range FROM runs r JOIN mu_readings x "
+           "ON x.run_id = r.id WHERE r.kind = 'reference' "
+           "AND (?1 IS NULL OR abs(r.pressure_mpa - ?1) < 1e-9) "
+           "ORDER BY r.pressure_mpa, r.velocity, x.phase DESC, x.reading");
     s.bind(1, pressure_value(pressure));
     return collect(s);
 }

@@ -5,7 +5,9 @@
 #include "measure/regime_class.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
+#include <stdexcept>
 
 namespace gouge::farm {
 
@@ -14,6 +16,9 @@ db::Regime reference_regime(const Study& study, const PressureStages& ps, const 
     const Series series = read_series(out);
     const measure::RegimeCell c =
         measure::classify_regime(series, start, start + ps.cell.duration, ps.cell.drive_distance());
+    for (const double v : {c.mu_p5, c.mu_p50, c.mu_p95, c.mu_spread_se, c.sigma_p5, c.sigma_p95})
+        if (!std::isfinite(v))
+            throw std::runtime_error(out + ": the window holds no finite mu or normal stress");
     const double mpa = plan::model_stress(1.0);
     db::Regime g;
     g.reference_id = ps.reference;

@@ -1,4 +1,5 @@
 #include "measure/readings.hpp"
+#include "measure/regime_class.hpp"
 #include "measure/slips.hpp"
 #include "measure/weakening.hpp"
 
@@ -65,6 +66,7 @@ double energy(const Series& pert, const Series& control, const Choice& c, double
 }  // namespace
 
 double k_background(const Series& ref, const std::string& k_column, double from, double to) {
+    if (!std::isfinite(from) || !std::isfinite(to)) return nan;  // e.g. a drive that never moved
     const Series s = slice(ref, from, to);
     const auto& t = s.column("time");
     const auto& k = s.column(k_column);
@@ -72,7 +74,7 @@ double k_background(const Series& ref, const std::string& k_column, double from,
     std::vector<double> outside;
     for (size_t n = 0; n < t.size(); ++n) {
         const bool in_slip = std::any_of(events.begin(), events.end(), [&](const auto& e) {
-            return t[n] >= e.first - 0.05 && t[n] <= e.second + 0.3;
+            return t[n] >= e.first - SlipRule{}.within && t[n] <= e.second + k_background_after;
         });
         if (!in_slip) outside.push_back(k[n]);
     }

@@ -16,8 +16,8 @@ db::Table mu_reading_table(const db::Table& rows) {
     t.columns.insert(t.columns.end(), {"supported", "offered"});
     for (auto r : rows.rows) {
         MuReading m{
-            text(r[1]),   text(r[2]),   number(r[3]), number(r[4]), static_cast<int>(number(r[5])),
-            number(r[6]), number(r[7]), number(r[8]), number(r[9])};
+            text(r[2]),   text(r[3]),   number(r[4]), number(r[5]), static_cast<int>(number(r[6])),
+            number(r[7]), number(r[8]), number(r[9]), number(r[10])};  // after pressure, velocity
         const std::int64_t supported = supported_by_definition(m.reading) ? 1 : 0;
         const std::int64_t is_offered = offered(m) ? 1 : 0;
         r.emplace_back(supported);

@@ -108,6 +108,7 @@ std::string regime_name(Regime r) {
 }
 
 double percentile(std::vector<double> x, double p) {
+    std::erase_if(x, [](double v) { return !std::isfinite(v); });  // NaN has no order
     if (x.empty()) return NAN;
     std::sort(x.begin(), x.end());
     const double pos = p / 100.0 * static_cast<double>(x.size() - 1);

@@ -49,6 +49,7 @@ struct RegimeCell {
 
 // The p-th percentile (0..100) of x with linear interpolation between order statistics (numpy's
 // default); NaN for no values.
+// The p-th percentile of the finite values of x (linear between ranks); NaN when none is finite.
 double percentile(std::vector<double> x, double p);
 
 // The K jumps of `slips` in (t, k): each slip's peak over the median K outside every slip.

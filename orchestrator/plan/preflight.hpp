@@ -4,7 +4,7 @@
 // that the first run would refuse is refused at once, as bad input (ConfigError, exit 2), and not
 // as a failed run. A step past the pessimistic estimate that the guard accepts is warned on LOG.
 // Every reference's shear servo gain is checked against the servo's stability limit on the scene
-// (servo_gain_limit), and the planned work is logged (planned_particle_steps).
+// (servo_gain_limit), and the planned work is logged (planned_work).
 
 #include "campaign/spec.hpp"
 

@@ -26,7 +26,8 @@ _RUN_COLUMNS = ["id", "kind", "pressure_mpa", "vibration_index", "t_prime", "amp
                 "parent", "state", "steps", "particles", "output"]
 _RUN_CONDITIONS = ["pressure_mpa", "t_prime", "amplitude", "twin"]
 # `campaign query --format json` gives objects with sorted keys: the conditions of a row lead.
-_QUERY_LEAD = ["pressure_mpa", "vibration_index", "t_prime", "amplitude", "twin", "measure",
+_QUERY_LEAD = ["pressure_mpa", "velocity", "vibration_index", "t_prime", "amplitude", "twin",
+               "measure",
                "phase", "reading", "contact_group", "k_series", "background", "thickness", "span",
                "selection"]
 
@@ -71,14 +72,14 @@ class Campaign:
         return [dict(zip(names, r)) for r in cur.fetchall()]
 
     def records(self, table):
-        """The rows of a database table (campaigns, runs, fork_points, measures, and the readings
+        """The rows of a database table (campaigns, runs, fork_points, measures, regimes, and the readings
         mu_readings, rs_group_readings, energy_readings) as plain dicts, NULL as None: for code
         that wants None rather than pandas' NaN. The readings are as filled when the folder was
         read (`campaign query` fills them; the methods below ask it)."""
         if table not in self._rows:
             raise BadInput("%s: no table '%s' (expected one of %s)"
                            % (self.db_path, table, ", ".join(list(_TABLES) +
-                                                             list(_READING_TABLES))))
+                                                             list(_OPTIONAL_TABLES))))
         return [dict(r) for r in self._rows[table]]
 
     # --- the database's tables ----------------------------------------------------------------

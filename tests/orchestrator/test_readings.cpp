@@ -304,7 +304,7 @@ TEST(ReadingsStore, TheReadingsRoundTripAndAreFoundPerRun) {
     EXPECT_TRUE(db::has_readings(c, "pert"));
     const db::Table mu = measure::mu_reading_table(db::query_mu_reading_rows(c, std::nullopt));
     ASSERT_EQ(mu.rows.size(), 1u);
-    EXPECT_EQ(std::get<double>(mu.rows[0][6]), 0.45);
+    EXPECT_EQ(std::get<double>(mu.rows[0][7]), 0.45);
     EXPECT_EQ(std::get<std::int64_t>(mu.rows[0].back()), 0);  // steady, not offered
     const db::Table rs = db::query_rs_group_rows(c, 40.0);
     ASSERT_EQ(rs.rows.size(), 1u);

@@ -150,6 +150,7 @@ class BadInput(unittest.TestCase):
         self.one_line(lambda: c.reference(7), "7 MPa")
         r = gouge.run_file("/nonexistent/run.h5")
         self.one_line(r.series, "/nonexistent/run.h5")
+        self.one_line(lambda: c.records("nosuchtable"), "no table 'nosuchtable'")
 
     def test_a_campaign_program_that_is_not_there(self):
         old = os.environ.get("GOUGE_CAMPAIGN")
