@@ -36,7 +36,7 @@ def table_csv(cells):
 
 def draw(cells, plt):
     """The figure of the map (matplotlib's pyplot given), and its caption."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    fig, ax = plt.subplots(figsize=(8.0, 4.8))
     for cls, (marker, colour) in CLASSES.items():
         sel = [g for g in cells if g["class"] == cls]
         ax.scatter([g["velocity"] for g in sel], [g["pressure_mpa"] for g in sel], s=90,
@@ -57,7 +57,8 @@ def draw(cells, plt):
     ax.margins(0.15)
     ax.set_xlabel("shear speed V (L0/t0)")
     ax.set_ylabel("normal stress σn (MPa)")
-    ax.legend(loc="best", fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7)  # beside the cells, never over one
+    fig.tight_layout()
     distances = sorted({round(g["drive_distance"], 12) for g in cells})
     caption = ("Regime map — %d cells (σn × V), each a reference sheared over %s L0 of drive, "
                "classified over the second half of it by the rules of docs/regime-map/README.md "
