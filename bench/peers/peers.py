@@ -194,12 +194,12 @@ def gouge_scene(meta, dt, sample_every):
     }
 
 
-def run_gouge(args, meta, procs, steps, sample_steps, out_dir):
+def run_gouge(args, meta, procs, steps, sample_steps, out_dir, dem=None):
     every = sample_steps[1] - sample_steps[0] if len(sample_steps) > 1 else steps
     scene = os.path.join(out_dir, "scene.json")
     json.dump(gouge_scene(meta, DT, every), open(scene, "w"), indent=1)
     out = os.path.join(out_dir, "run.h5")
-    text = run_cmd([args.dem, "run", scene, "--out", out, "--steps", str(steps), "--threads",
+    text = run_cmd([dem or args.dem, "run", scene, "--out", out, "--steps", str(steps), "--threads",
                     str(procs)], log_path=os.path.join(out_dir, "log.txt"))
     m = re.search(r"\[info\] done: (\d+) steps in ([0-9.eE+-]+) s", text)
     if not m:
@@ -460,7 +460,15 @@ def run_lammps(args, meta, procs, steps, sample_steps, out_dir):
     return run_lmp_family("lammps", inp, procs, sample_steps, meta, out_dir)
 
 
-RUNNERS = {"gouge": run_gouge, "esys": run_esys, "liggghts": run_liggghts, "lammps": run_lammps}
+def run_gouge_before(args, meta, procs, steps, sample_steps, out_dir):
+    """gouge as built at an earlier commit (--dem-before), on the same inputs."""
+    return run_gouge(args, meta, procs, steps, sample_steps, out_dir, dem=args.dem_before)
+
+
+RUNNERS = {"gouge": run_gouge, "before": run_gouge_before, "esys": run_esys,
+           "liggghts": run_liggghts, "lammps": run_lammps}
+# The peers proper: the "faster peer" column compares gouge with the faster of these two.
+MD_PEERS = ("liggghts", "lammps")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -496,6 +504,8 @@ def core_round_trip(args):
 def available(code, args):
     if code == "gouge":
         return os.access(args.dem, os.X_OK), "no executable " + args.dem
+    if code == "before":
+        return os.access(args.dem_before, os.X_OK), "no executable " + args.dem_before
     exe = EXECUTABLE[code]
     return shutil.which(exe) is not None, exe + " is not installed"
 
@@ -558,11 +568,21 @@ def benchmark(args, codes, sizes):
     return rows
 
 
+def faster_peer_ratio(by):
+    """gouge's median over the faster of LIGGGHTS and LAMMPS (None without either)."""
+    rates = [by[c]["median"] for c in MD_PEERS if c in by and by[c]["median"]]
+    gouge = by.get("gouge", {}).get("median")
+    return gouge / max(rates) if rates and gouge else None
+
+
 def print_table(rows, codes, args):
     peers = [c for c in codes if c != "gouge"]
     head = ["particles", "procs"] + [LABEL[c] for c in codes]
+    faster = "gouge" in codes and sum(c in codes for c in MD_PEERS) == 2
     if "gouge" in codes:
         head += ["gouge/" + LABEL[c] for c in peers]
+    if faster:
+        head.append("gouge/faster of LIGGGHTS, LAMMPS")
     lines = []
     for n, p in sorted({(r["particles"], r["procs"]) for r in rows}):
         by = {r["code"]: r for r in rows if r["particles"] == n and r["procs"] == p}
@@ -571,6 +591,9 @@ def print_table(rows, codes, args):
         if "gouge" in codes:
             cells += ["%.2f" % by[c]["gouge_over"] if by[c]["gouge_over"] else "n/a"
                       for c in peers]
+        if faster:
+            ratio = faster_peer_ratio(by)
+            cells.append("%.2f" % ratio if ratio else "n/a")
         lines.append(cells)
     width = [max(len(h), *(len(l[k]) for l in lines)) for k, h in enumerate(head)]
     print()
@@ -582,6 +605,9 @@ def print_table(rows, codes, args):
         print(" | ".join(c.ljust(w) for c, w in zip(l, width)))
     print("procs: gouge OpenMP threads; LIGGGHTS and LAMMPS MPI ranks; ESyS-Particle worker "
           "ranks (plus its master rank)")
+    if "before" in codes:
+        print("%s: gouge built from %s, timed in the same interleaved repeats"
+              % (LABEL["before"], args.dem_before))
     if "esys" in codes and min(args.procs) < ESYS_MIN_WORKERS:
         print("n/a: ESyS-Particle cannot run this periodic packing on fewer than %d workers"
               % ESYS_MIN_WORKERS)
@@ -597,7 +623,8 @@ def write_csv(rows, args):
                     "repeats", "particle_steps_per_s_median", "gouge_over_code",
                     "particle_steps_per_s_runs"])
         for r in rows:
-            w.writerow([date, cpu, r["target"], r["particles"], r["lx"], r["code"], r["procs"],
+            code = LABEL["before"] if r["code"] == "before" else r["code"]
+            w.writerow([date, cpu, r["target"], r["particles"], r["lx"], code, r["procs"],
                         args.steps, args.repeats, "" if r["median"] is None else
                         "%.6g" % r["median"],
                         "" if r["gouge_over"] is None else "%.4f" % r["gouge_over"],
@@ -669,6 +696,11 @@ def main():
                     help="steps of the cross-code sanity run on the smallest size (0: skip)")
     ap.add_argument("--workdir", default=os.path.join(ROOT, "build", "peers"))
     ap.add_argument("--dem", default=os.path.join(ROOT, "build", "bin", "dem"))
+    ap.add_argument("--dem-before", metavar="PATH",
+                    help="a second gouge dem (e.g. the previous commit's build) timed in the same "
+                         "interleaved repeats, as the column 'gouge@LABEL'")
+    ap.add_argument("--before-label", default="before",
+                    help="LABEL of the --dem-before column (default: before), e.g. a commit")
     ap.add_argument("--base", help="consolidated base tile (a gouge run file); default: made "
                                    "once in WORKDIR/pack")
     ap.add_argument("--keep", action="store_true", help="keep every run's folder")
@@ -679,6 +711,9 @@ def main():
         ap.error("--steps must be >= 2 and --repeats >= 1")
     args.workdir = os.path.abspath(args.workdir)
     args.dem = os.path.abspath(args.dem)
+    if args.dem_before:
+        args.dem_before = os.path.abspath(args.dem_before)
+        LABEL["before"] = "gouge@" + args.before_label
     os.makedirs(args.workdir, exist_ok=True)
 
     codes = []
@@ -686,7 +721,9 @@ def main():
     unknown = [c for c in wanted if c not in CODES]
     if unknown:
         ap.error("unknown code(s) %s: choose from %s" % (",".join(unknown), ",".join(CODES)))
-    for c in [c for c in CODES if c in wanted]:
+    if args.dem_before:
+        wanted.insert(wanted.index("gouge") + 1 if "gouge" in wanted else 0, "before")
+    for c in [c for c in ("gouge", "before") + CODES[1:] if c in wanted]:
         ok, why = available(c, args)
         if ok:
             codes.append(c)
