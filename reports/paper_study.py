@@ -28,7 +28,14 @@ import numpy as np  # noqa: E402
 
 from reports import make_report  # noqa: E402
 from reports.campaign_data import MPA_TO_MODEL, BadInput, Campaign  # noqa: E402
+from reports.paper_causes import causes, read_regime_cells  # noqa: E402
 from reports.regime import layer_jump  # noqa: E402
+from gouge import binary  # noqa: E402  (campaign_data put the package on the path)
+
+# The readings beside the measures (`campaign query DIR TABLE`), by the names paper_causes uses.
+READING_TABLES = {"mu": "mu-readings", "rs": "rs-groups", "energy": "energy-exponents"}
+# The amplitudes (L0) the R_s readings are shown at: the paper's "no change" and "profound" sides.
+RS_SHOWN = (1e-7, 1e-6, 6e-6, 1e-5, 2e-5, 4e-5)
 DROP_COLUMNS = ["pressure_mpa", "vibration_index", "t_prime", "tau_level_mpa", "amplitude",
                 "twin", "friction_drop", "friction_drop_cycle", "friction_deficit",
                 "stress_drop", "energy_release", "energy_release_after", "rs_peak", "rs_ref_peak",
@@ -391,7 +398,85 @@ def drop_table_csv(events):
     return buf.getvalue()
 
 
-def page(summary, study, items, note=""):
+def read_readings(folder):
+    """The three reading tables of the campaign (lists of dicts), and a note of what failed: a
+    database from before the readings gives empty tables, not an error."""
+    out, failed = {}, []
+    for key, table in READING_TABLES.items():
+        try:
+            out[key] = binary.query(folder, table)
+        except BadInput as e:
+            out[key] = []
+            failed.append(str(e))
+    return out, failed
+
+
+def _cell(v, form="%.3g"):
+    return form % v if finite(v) else "—"
+
+
+def readings_section(readings):
+    """The readings as Markdown tables: mu four ways, R_s per group, b per reading of E."""
+    lines = ["## The readings beside the measures", "",
+             "Definitions: [database.md](../reference/database.md#readings-schema-5). No reading "
+             "replaces a measure; a reading of μ is *offered* only if the paper's definition "
+             "supports it and it stays in 0.1–0.3.", "",
+             "| MPa | phase | reading | mean | p5–p95 | in 0.1–0.3 | supported | offered |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in sorted(readings["mu"], key=lambda r: (r["pressure_mpa"], r["phase"] != "steady",
+                                                   r["reading"])):
+        lines.append("| %g | %s | %s | %s | %s–%s | %s %% | %s | %s |" % (
+            r["pressure_mpa"], r["phase"], r["reading"], _cell(r.get("mean")),
+            _cell(r.get("p5")), _cell(r.get("p95")),
+            _cell(100 * r["in_range"] if finite(r.get("in_range")) else None, "%.1f"),
+            "yes" if r.get("supported") else "no",
+            "–" if r.get("offered") is None else ("yes" if r["offered"] else "no")))
+    lines += ["", "R_s: the median over the vibration times of the peak excess over the control, "
+              "by amplitude (L0); `*` above the twins' floor.", ""]
+    lines += rs_table(readings["rs"])
+    lines += ["", "The exponent b of E ∝ Δτ^b (thickness of the blocks; the gouge's multiplies "
+              "every E by one factor), over the events above their twins' floor:", "",
+              "| K | K_0 | span | MPa | b ± se (n) | E threshold |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in sorted((r for r in readings["energy"] if r.get("selection") == "above_floor"
+                     and r.get("thickness") == "blocks"),
+                    key=lambda r: (r["k_series"], r["background"], r["span"],
+                                   -1 if r.get("pressure_mpa") is None else r["pressure_mpa"])):
+        lines.append("| %s | %s | %s | %s | %s ± %s (%d) | %s |" % (
+            r["k_series"], r["background"], r["span"],
+            "all" if r.get("pressure_mpa") is None else "%g" % r["pressure_mpa"],
+            _cell(r.get("b"), "%.2f"), _cell(r.get("b_err"), "%.2f"), r.get("n") or 0,
+            _cell(r.get("threshold_amplitude"), "%g")))
+    return lines
+
+
+def rs_table(rows):
+    shown = [a for a in RS_SHOWN if any(abs(r["amplitude"] - a) < 1e-15 for r in rows)]
+    lines = ["| MPa | group | floor | " + " | ".join("%g" % a for a in shown) + " |",
+             "| --- | --- | --- | " + " | ".join("---" for _ in shown) + " |"]
+    keys = sorted({(r["pressure_mpa"], r["contact_group"]) for r in rows})
+    for p, g in keys:
+        by = {r["amplitude"]: r for r in rows if r["pressure_mpa"] == p
+              and r["contact_group"] == g}
+        first = next(iter(by.values()))
+        cells = []
+        for a in shown:
+            r = next((v for k, v in by.items() if abs(k - a) < 1e-15), None)
+            cells.append("—" if r is None else _cell(r.get("median_excess"), "%.2g") +
+                         ("*" if r.get("above_floor") else ""))
+        lines.append("| %g | %s | %s | %s |" % (p, g, _cell(first.get("noise_floor"), "%.2g"),
+                                               " | ".join(cells)))
+    return lines
+
+
+def causes_section(items, why):
+    lines = ["## Why the differing statements differ", ""]
+    for s in items:
+        if s["topic"] in why:
+            lines.append("- **%s.** %s" % (s["topic"], why[s["topic"]]))
+    return lines + [""]
+
+
+def page(summary, study, items, note="", why=None, readings=None):
     h = study["hours"]
     lines = [
         "# The paper study: %s" % ", ".join(summary.get("campaigns", [])), "",
@@ -426,13 +511,21 @@ def page(summary, study, items, note=""):
     lines += ["", "%d statements agree, %d differ, %d cannot be judged from this campaign."
               % (agree, differ, len(items) - agree - differ), "",
               "![Fig. 6](fig6_drop_vs_amplitude.png)", ""]
+    if why:
+        lines += causes_section(items, why)
+    if readings and any(readings.values()):
+        lines += readings_section(readings) + [""]
     if note.strip():
         lines += ["## How this run was made", "", note.strip(), ""]
     return "\n".join(lines)
 
 
-def publish(folder, outdir, log=None, note_file=None):
+def publish(folder, outdir, log=None, note_file=None, regime_map=None):
     logged = log_seconds(log) if log else None  # a bad path fails before any output
+    try:
+        cells = read_regime_cells(regime_map) if regime_map else None
+    except (OSError, KeyError, ValueError) as e:
+        raise BadInput("%s: not a regime_map.csv of `campaign report` (%s)" % (regime_map, e))
     note = ""
     if note_file:
         try:
@@ -448,12 +541,19 @@ def publish(folder, outdir, log=None, note_file=None):
     study["log_hours"] = logged[0] / 3600.0 if logged else float("nan")
     study["log_invocations"] = logged[1] if logged else 0
     items = statements(summary, events)
-    summary["study"] = dict(study, statements=items)
+    readings, failed = read_readings(folder)
+    for f in failed:
+        sys.stderr.write("paper_study.py: no readings: %s\n" % f)
+    velocity = _spec(c).get("shear", {}).get("velocity", 0.004)
+    why = causes(items, readings, cells, velocity)
+    for s in items:
+        s["cause"] = why.get(s["topic"])
+    summary["study"] = dict(study, statements=items, readings=readings)
     out = make_report.Output(outdir)
     out.write_text("summary.json", json.dumps(summary, indent=1, sort_keys=True,
                                               default=make_report._json))
     out.write_text("drops.csv", drop_table_csv(events))
-    out.write_text("README.md", page(summary, study, items, note))
+    out.write_text("README.md", page(summary, study, items, note, why, readings))
     return summary, unexpected
 
 
@@ -466,9 +566,12 @@ def main(argv=None):
                     "the wall time of all its attempts, not only the last ones the database has")
     ap.add_argument("--note", help="a Markdown file: how the run was made (machine, sessions, "
                     "load), set at the end of the page")
+    ap.add_argument("--regime-map", help="a regime map's regime_map.csv (`campaign report` of a "
+                    "regime-map study, e.g. docs/regime-map/regime_map.csv): its cells are the "
+                    "evidence for the regime statements")
     a = ap.parse_args(argv)
     try:
-        summary, unexpected = publish(a.dir, a.out, a.log, a.note)
+        summary, unexpected = publish(a.dir, a.out, a.log, a.note, a.regime_map)
     except BadInput as e:
         sys.stderr.write("paper_study.py: %s\n" % e)
         return 2

@@ -21,7 +21,7 @@ import subprocess  # noqa: E402
 import tempfile  # noqa: E402
 import unittest  # noqa: E402
 
-from reports import paper_study  # noqa: E402
+from reports import paper_causes, paper_study  # noqa: E402
 from test_reports import make_campaign  # noqa: E402
 
 PAPER_STUDY = os.path.join(ROOT, "reports", "paper_study.py")
@@ -173,9 +173,106 @@ class Pieces(unittest.TestCase):
         self.assertEqual(paper_study.by_amplitude(ev, 4.0, "x"), {1e-6: 6.0})
 
 
+def mu_row(p, reading, mean, p5, p95, phase="steady", in_range=0.0):
+    return {"pressure_mpa": p, "phase": phase, "reading": reading, "mean": mean, "p5": p5,
+            "p95": p95, "in_range": in_range, "t_begin": 1.0, "t_end": 9.0,
+            "supported": 0 if reading == "sum_normal" else 1,
+            "offered": None if phase != "steady" else
+            int(reading != "sum_normal" and 0.1 <= p5 and p95 <= 0.3)}
+
+
+def energy_row(p, background, threshold, b=1.75, b_err=0.02, selection="all", k="total"):
+    return {"pressure_mpa": p, "k_series": k, "background": background, "thickness": "blocks",
+            "span": "W", "selection": selection, "n": 40, "b": b, "b_err": b_err, "r2": 0.9,
+            "noise_floor": 1e-8, "threshold_amplitude": threshold}
+
+
+def differs(topic, ours="x"):
+    return {"topic": topic, "verdict": "differs", "ours": ours}
+
+
+class Causes(unittest.TestCase):
+    """reports/paper_causes.py on readings whose answer is known."""
+
+    def test_mu_outside_the_range_is_not_reproduced_and_names_the_sum_reading(self):
+        readings = {"mu": [mu_row(40.0, "driver", 0.49, 0.47, 0.51),
+                           mu_row(40.0, "mean_normal", 0.49, 0.47, 0.51),
+                           mu_row(40.0, "sum_normal", 0.245, 0.235, 0.255),
+                           mu_row(40.0, "driver", 0.4, 0.09, 0.5, "loading", 0.156)],
+                    "rs": [], "energy": []}
+        why = paper_causes.causes([differs("μ level at 40 MPa")], readings)
+        text = why["μ level at 40 MPa"]
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("0.235–0.255", text)  # the sum reading, named and not offered
+        self.assertIn("16 %", text)         # the loading phase's share in 0.1-0.3
+        self.assertNotIn("0.4 (", text)      # the loading phase is not a steady reading
+
+    def test_an_offered_mu_reading_is_the_cause(self):
+        readings = {"mu": [mu_row(4.0, "substrate", 0.2, 0.15, 0.25)], "rs": [], "energy": []}
+        text = paper_causes.causes([differs("μ level at 4 MPa")], readings)["μ level at 4 MPa"]
+        self.assertFalse(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("substrate", text)
+
+    def test_threshold_cause_follows_the_papers_background(self):
+        agree = {"mu": [], "rs": [], "energy": [energy_row(40.0, "control", 5e-7),
+                                                 energy_row(40.0, "steady", 2e-6),
+                                                 energy_row(40.0, "before", 5e-7)]}
+        text = paper_causes.causes([differs("threshold at 40 MPa")], agree)["threshold at 40 MPa"]
+        self.assertIn("1 of its 2 readings", text)
+        below = {"mu": [], "rs": [], "energy": [energy_row(40.0, "control", 5e-7),
+                                                 energy_row(40.0, "steady", 1e-6)]}
+        text = paper_causes.causes([differs("threshold at 40 MPa")], below)["threshold at 40 MPa"]
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+
+    def test_exponent_cause_spans_the_readings_above_the_floor(self):
+        energy = [energy_row(None, "control", None, 1.70, 0.02, "above_floor"),
+                  energy_row(None, "steady", None, 1.80, 0.05, "above_floor"),
+                  energy_row(None, "steady", None, 1.2, 0.3, "all")]  # not above the floor
+        text = paper_causes.causes([differs("E ∝ Δτ² (all pressures)")],
+                                   {"mu": [], "rs": [], "energy": energy})
+        text = text["E ∝ Δτ² (all pressures)"]
+        self.assertIn("b = 1.70 ± 0.02 (n = 40) to 1.80 ± 0.05 (n = 40)", text)
+        self.assertIn("4–15 standard errors", text)  # (2 - 1.8) / 0.05 and (2 - 1.7) / 0.02
+
+    def test_rs_cause_per_group_against_its_floor(self):
+        rows = [{"pressure_mpa": 4.0, "contact_group": g, "amplitude": a, "median_excess": m,
+                 "noise_floor": f, "above_floor": int(m > f)}
+                for g, f in (("all", 0.05), ("gouge_gouge", 0.06))
+                for a, m in ((1e-6, 0.02), (6e-6, 0.03), (4e-5, 0.2))]
+        text = paper_causes.causes([differs("R_s at 4 MPa")], {"mu": [], "rs": rows,
+                                                                "energy": []})["R_s at 4 MPa"]
+        self.assertIn("gouge–gouge: median peak excess 0.03–0.2", text)
+        self.assertIn("above it from A = 4e-05", text)
+        self.assertIn("(0.06–0.06) is at least the mixed count's (0.05)", text)
+
+    def test_regime_cause_reads_the_maps_cell(self):
+        cells = [{"source": "this study", "pressure_mpa": p, "velocity": 0.004, "class": c,
+                  "slips": n, "drive_distance": 0.25, "k_jump": k, "borderline": False}
+                 for p, c, n, k in ((4.0, "transitional", 40, 25.0),
+                                    (40.0, "stick-slip", 11, 1274.0))]
+        cells += [{"source": "paper", "pressure_mpa": 4.0, "velocity": 0.004,
+                   "class": "steady sliding"},
+                  {"source": "paper", "pressure_mpa": 40.0, "velocity": 0.004,
+                   "class": "stick-slip"}]
+        none = {"mu": [], "rs": [], "energy": []}
+        text = paper_causes.causes([differs("regime at 4 MPa")], none, cells)["regime at 4 MPa"]
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("is transitional: 40 slips over D = 0.25 L0", text)
+        self.assertIn("None of the map's 2 cells", text)  # the paper's points are not cells
+        self.assertIn("stick-slip needs σn ≥ 40 MPa", text)
+        text = paper_causes.causes([differs("regime at 40 MPa")], none, cells)["regime at 40 MPa"]
+        self.assertTrue(text.startswith("The map's cell is stick-slip, as the paper says"), text)
+
+    def test_agreeing_statements_get_no_cause(self):
+        why = paper_causes.causes([{"topic": "regime at 40 MPa", "verdict": "agrees"}],
+                                  {"mu": [], "rs": [], "energy": []})
+        self.assertEqual(why, {})
+
+
 def main():
     suite = unittest.defaultTestLoader.loadTestsFromTestCase(Published)
     suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Pieces))
+    suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Causes))
     result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
     failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
     print("%d passed, %d failed" % (result.testsRun - failed - len(result.skipped), failed))
