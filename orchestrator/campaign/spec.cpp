@@ -239,6 +239,7 @@ void read_shear(JsonReader& r, const json& doc, Shear& x) {
         r.number(sh, "/shear", "checkpoint_every", x.checkpoint_every, positive("t0"));
     x.fork_checkpoint_every = r.number(sh, "/shear", "fork_checkpoint_every",
                                        x.fork_checkpoint_every, non_negative("t0"));
+    // Not below the regular spacing, the extra checkpoints add none (docs/reference/campaign.md).
     if (x.fork_checkpoint_every >= x.checkpoint_every) x.fork_checkpoint_every = 0.0;
     x.sample_every = r.integer(sh, "/shear", "sample_every", x.sample_every, 1);
     if (sh.contains("materials")) x.materials = sh.at("materials");

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 
@@ -118,6 +119,52 @@ TEST(RegimeMapSpec, AStudyWithoutTheNewKeysKeepsItsShearObjectAndSoItsIds) {
             EXPECT_EQ(r.velocity, s.shear.velocity) << name;
         }
         EXPECT_EQ(references, static_cast<int>(s.pressures_mpa.size())) << name;
+    }
+}
+
+// The run ids are the study's identity: a run keeps its id across builds, so a published result
+// names the run it came from. These are ids of the paper study as published in docs/paper-study
+// (run 2026-12-17 with the build of afade0e, before the regime-map keys existed): the plan of
+// today's code must give exactly them.
+TEST(RegimeMapSpec, ThePaperStudysRunIdsAreTheOnesItsPublishedResultsName) {
+    const campaign::Spec s =
+        campaign::read_spec(std::string(GOUGE_SOURCE_DIR) + "/campaigns/paper.json");
+    std::map<std::string, int> kinds;
+    std::set<std::string> ids;
+    for (const db::RunRow& r : plan::plan_runs(s)) {
+        ++kinds[r.kind];
+        ids.insert(r.id);
+    }
+    EXPECT_EQ(kinds["consolidate"], 2);
+    EXPECT_EQ(kinds["reference"], 2);
+    EXPECT_EQ(kinds["perturbed"], 360);
+    for (const char* id : {"10fed6139d657d7e5e1f90a16b39891e",   // consolidation, 4 MPa
+                           "dd04acdf918e26448ec4f54efc6baae6",   // consolidation, 40 MPa
+                           "cf59e6dec7b016d6aabe46dce9e82f06",   // reference, 4 MPa
+                           "7b7c91d35119ec13a39554e009df7a31",   // reference, 40 MPa
+                           "d069fd2aa17687619f6550d7105dc4f9",   // 4 MPa, first time, control
+                           "f61a41d19d1d135604b1cdfa8ed39540",   // 4 MPa, first time, twin 1
+                           "6e1e54837322ba114d38d2fab45e3489"})  // 40 MPa, first time, A 4e-5
+        EXPECT_EQ(ids.count(id), 1u) << id;
+}
+
+// The fast rows of the regime map are the whole grid's cells at V >= 0.004, with the same ids:
+// a study run as the fast file and resumed as the whole grid reruns nothing.
+TEST(RegimeMapSpec, TheFastRowsAreTheWholeGridsRunsAtTheirSpeeds) {
+    const std::string dir = std::string(GOUGE_SOURCE_DIR) + "/campaigns/";
+    std::map<std::string, std::string> whole;  // id -> kind
+    for (const db::RunRow& r :
+         plan::plan_runs(campaign::read_spec(dir + "regime_map_reduced.json")))
+        whole[r.id] = r.kind;
+    const auto fast = plan::plan_runs(campaign::read_spec(dir + "regime_map_reduced_fast.json"));
+    EXPECT_EQ(fast.size(), 7u + 21u);
+    EXPECT_EQ(whole.size(), 7u + 35u);
+    for (const db::RunRow& r : fast) {
+        ASSERT_EQ(whole.count(r.id), 1u) << r.id;
+        EXPECT_EQ(whole[r.id], r.kind) << r.id;
+        if (r.kind == "reference") {
+            EXPECT_GE(r.velocity.value_or(0.0), 0.004) << r.id;
+        }
     }
 }
 
