@@ -28,14 +28,13 @@ import numpy as np  # noqa: E402
 
 from reports import make_report  # noqa: E402
 from reports.campaign_data import MPA_TO_MODEL, BadInput, Campaign  # noqa: E402
-from reports.paper_causes import causes, read_regime_cells  # noqa: E402
+from reports.paper_causes import causes, exponent_agrees, read_regime_cells, rs_agrees  # noqa: E402
+from reports.paper_readings import readings_section  # noqa: E402
 from reports.regime import layer_jump  # noqa: E402
 from gouge import binary  # noqa: E402  (campaign_data put the package on the path)
 
 # The readings beside the measures (`campaign query DIR TABLE`), by the names paper_causes uses.
 READING_TABLES = {"mu": "mu-readings", "rs": "rs-groups", "energy": "energy-exponents"}
-# The amplitudes (L0) the R_s readings are shown at: the paper's "no change" and "profound" sides.
-RS_SHOWN = (1e-7, 1e-6, 6e-6, 1e-5, 2e-5, 4e-5)
 DROP_COLUMNS = ["pressure_mpa", "vibration_index", "t_prime", "tau_level_mpa", "amplitude",
                 "twin", "friction_drop", "friction_drop_cycle", "friction_deficit",
                 "stress_drop", "energy_release", "energy_release_after", "rs_peak", "rs_ref_peak",
@@ -241,9 +240,10 @@ def statements(summary, events):
     regime = summary.get("regime", {})
     weak = summary.get("weakening_threshold", {})
 
-    def add(topic, paper, ours, ok, rule):
+    def add(topic, paper, ours, ok, rule, basis=None):
+        """basis: what the statement is about, for its cause (reports/paper_causes.py)."""
         out.append({"topic": topic, "paper": paper, "ours": ours, "verdict": verdict(ok),
-                    "rule": rule})
+                    "rule": rule, "basis": basis or {}})
 
     for p, lo, hi in [("40", 0.1, 0.3), ("4", 0.2, 0.3)]:
         g = regime.get(p)
@@ -252,7 +252,8 @@ def statements(summary, events):
         ours = "mean %.3f, p5–p95 %.3f–%.3f" % (g["mu_mean"], g["mu_p5"], g["mu_p95"])
         add("μ level at %s MPa" % p, "μ within %.1f–%.1f" % (lo, hi), ours,
             lo <= g["mu_p5"] and g["mu_p95"] <= hi,
-            "the reference's p5–p95 over the second half of the shear lies inside the range")
+            "the reference's p5–p95 over the second half of the shear lies inside the range",
+            {"kind": "mu_level", "pressure": float(p), "range": [lo, hi]})
     g40, g4 = regime.get("40"), regime.get("4")
     if g40:
         add("regime at 40 MPa", "stick-slip: slips recur",
@@ -260,7 +261,7 @@ def statements(summary, events):
             % (g40["slip_count"], g40["slip_drop_median"] or float("nan"),
                g40["slip_drop_max"] or float("nan"), g40["slip_recurrence_median"] or float("nan")),
             g40["slip_count"] >= 3, "at least 3 slips (μ drops > 0.01 within 0.05 t0) in the "
-            "second half")
+            "second half", {"kind": "regime", "pressure": 40.0, "paper_class": "stick-slip"})
         ours = "median %.3g×, largest %.3g× the background %.3g" % (
             g40["k_jump_median"] or float("nan"), g40["k_jump_max"] or float("nan"),
             g40["k_background"] or float("nan"))
@@ -279,7 +280,8 @@ def statements(summary, events):
             "%d slips, median drop %s" % (g4["slip_count"], "%.3f" % g4["slip_drop_median"]
                                            if finite(g4["slip_drop_median"]) else "—"),
             None if not g40 else (g4["slip_drop_median"] or 0) < (g40["slip_drop_median"] or 1),
-            "slips at 4 MPa smaller than at 40 MPa (median drop)")
+            "slips at 4 MPa smaller than at 40 MPa (median drop)",
+            {"kind": "regime", "pressure": 4.0, "paper_class": "steady sliding"})
     if g40 and g4:
         add("K jumps at 4 MPa against 40 MPa", "clearly smaller than at 40 MPa",
             "median %.3g× against %.3g×" % (layer_jump(g4), layer_jump(g40)),
@@ -297,7 +299,8 @@ def statements(summary, events):
         add("threshold at %s MPa" % p, "no measurable energy release for A ≤ %g L0" % bound,
             ours, a is None or a > bound,
             "the smallest A whose median E over the times exceeds 3 × the twins' RMS, with every "
-            "larger A above it too, lies above the paper's bound")
+            "larger A above it too, lies above the paper's bound",
+            {"kind": "energy_threshold", "pressure": float(p), "bound": bound})
         d = weak.get(p, {}).get("friction_deficit", {}).get("median")
         if d:
             add("weakening threshold at %s MPa (persistent deficit)" % p,
@@ -313,17 +316,12 @@ def statements(summary, events):
         med = by_amplitude(events, p, "rs_excess_peak")
         if not med or not finite(floor):
             continue
-        small = [m for a, m in med.items() if a <= 1e-6]
-        large = [m for a, m in med.items() if a >= 6e-6]
-        ok_small = all(m <= floor for m in small) if small else None
-        ok_large = all(m > 10 * floor for m in large) if large else None
         cells = ", ".join("%g: %.2g" % (a, m) for a, m in med.items())
         add("R_s at %g MPa" % p, "no change for A ≤ 1e-6 L0, a profound one for A ≥ 6e-6",
             "median peak excess of R_s over the control by A: %s; twins' floor %.2g"
-            % (cells, floor),
-            None if ok_small is None and ok_large is None else
-            (ok_small is not False) and (ok_large is not False),
-            "A ≤ 1e-6: median excess ≤ the floor (3 × twins' RMS); A ≥ 6e-6: > 10 × the floor")
+            % (cells, floor), rs_agrees(med, floor),
+            "A ≤ 1e-6: median excess ≤ the floor (3 × twins' RMS); A ≥ 6e-6: > 10 × the floor",
+            {"kind": "rs", "pressure": float(p)})
 
     slopes = {}
     for p in sorted({e["pressure_mpa"] for e in events}):
@@ -356,10 +354,12 @@ def statements(summary, events):
     for name, f in fits:
         if not f or not finite(f.get("b")):
             continue
-        ok = abs(f["b"] - 2.0) <= max(3 * f["b_err"], 0.2)
+        ok = exponent_agrees(f["b"], f["b_err"])
         add("E ∝ Δτ² (%s)" % name, "exponent ≈ 2 irrespective of pressure",
             "b = %.2f ± %.2f (n = %d)" % (f["b"], f["b_err"], f["n"]), ok,
-            "|b − 2| ≤ max(3 standard errors, 0.2)")
+            "|b − 2| ≤ max(3 standard errors, 0.2)",
+            {"kind": "exponent", "pressure": None if name == "all pressures"
+             else float(name.split()[0])})
 
     clock = [e for e in events if finite(e.get("clock_advance"))]
     if clock:
@@ -376,7 +376,9 @@ def statements(summary, events):
             add("clock advance at %g MPa" % p, "the next large slip comes early for A ≥ 6e-6 L0",
                 "median advance by A: %s t0; twins' floor %.2g t0" % (
                     ", ".join("%g: %.3g" % (a, m) for a, m in med.items()), floor), ok,
-                "A ≥ 6e-6: median advance > 3 × the twins' RMS; A < 6e-6: within it")
+                "A ≥ 6e-6: median advance > 3 × the twins' RMS; A < 6e-6: within it",
+                {"kind": "clock_advance", "pressure": float(p), "floor": floor,
+                 "medians": [[a, m] for a, m in med.items()]})
     return out
 
 
@@ -409,63 +411,6 @@ def read_readings(folder):
             out[key] = []
             failed.append(str(e))
     return out, failed
-
-
-def _cell(v, form="%.3g"):
-    return form % v if finite(v) else "—"
-
-
-def readings_section(readings):
-    """The readings as Markdown tables: mu four ways, R_s per group, b per reading of E."""
-    lines = ["## The readings beside the measures", "",
-             "Definitions: [database.md](../reference/database.md#readings-schema-5). No reading "
-             "replaces a measure; a reading of μ is *offered* only if the paper's definition "
-             "supports it and it stays in 0.1–0.3.", "",
-             "| MPa | phase | reading | mean | p5–p95 | in 0.1–0.3 | supported | offered |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in sorted(readings["mu"], key=lambda r: (r["pressure_mpa"], r["phase"] != "steady",
-                                                   r["reading"])):
-        lines.append("| %g | %s | %s | %s | %s–%s | %s %% | %s | %s |" % (
-            r["pressure_mpa"], r["phase"], r["reading"], _cell(r.get("mean")),
-            _cell(r.get("p5")), _cell(r.get("p95")),
-            _cell(100 * r["in_range"] if finite(r.get("in_range")) else None, "%.1f"),
-            "yes" if r.get("supported") else "no",
-            "–" if r.get("offered") is None else ("yes" if r["offered"] else "no")))
-    lines += ["", "R_s: the median over the vibration times of the peak excess over the control, "
-              "by amplitude (L0); `*` above the twins' floor.", ""]
-    lines += rs_table(readings["rs"])
-    lines += ["", "The exponent b of E ∝ Δτ^b (thickness of the blocks; the gouge's multiplies "
-              "every E by one factor), over the events above their twins' floor:", "",
-              "| K | K_0 | span | MPa | b ± se (n) | E threshold |", "| --- | --- | --- | --- | --- | --- |"]
-    for r in sorted((r for r in readings["energy"] if r.get("selection") == "above_floor"
-                     and r.get("thickness") == "blocks"),
-                    key=lambda r: (r["k_series"], r["background"], r["span"],
-                                   -1 if r.get("pressure_mpa") is None else r["pressure_mpa"])):
-        lines.append("| %s | %s | %s | %s | %s ± %s (%d) | %s |" % (
-            r["k_series"], r["background"], r["span"],
-            "all" if r.get("pressure_mpa") is None else "%g" % r["pressure_mpa"],
-            _cell(r.get("b"), "%.2f"), _cell(r.get("b_err"), "%.2f"), r.get("n") or 0,
-            _cell(r.get("threshold_amplitude"), "%g")))
-    return lines
-
-
-def rs_table(rows):
-    shown = [a for a in RS_SHOWN if any(abs(r["amplitude"] - a) < 1e-15 for r in rows)]
-    lines = ["| MPa | group | floor | " + " | ".join("%g" % a for a in shown) + " |",
-             "| --- | --- | --- | " + " | ".join("---" for _ in shown) + " |"]
-    keys = sorted({(r["pressure_mpa"], r["contact_group"]) for r in rows})
-    for p, g in keys:
-        by = {r["amplitude"]: r for r in rows if r["pressure_mpa"] == p
-              and r["contact_group"] == g}
-        first = next(iter(by.values()))
-        cells = []
-        for a in shown:
-            r = next((v for k, v in by.items() if abs(k - a) < 1e-15), None)
-            cells.append("—" if r is None else _cell(r.get("median_excess"), "%.2g") +
-                         ("*" if r.get("above_floor") else ""))
-        lines.append("| %g | %s | %s | %s |" % (p, g, _cell(first.get("noise_floor"), "%.2g"),
-                                               " | ".join(cells)))
-    return lines
 
 
 def causes_section(items, why):
@@ -524,7 +469,7 @@ def publish(folder, outdir, log=None, note_file=None, regime_map=None):
     logged = log_seconds(log) if log else None  # a bad path fails before any output
     try:
         cells = read_regime_cells(regime_map) if regime_map else None
-    except (OSError, KeyError, ValueError) as e:
+    except (OSError, ValueError) as e:
         raise BadInput("%s: not a regime_map.csv of `campaign report` (%s)" % (regime_map, e))
     note = ""
     if note_file:
@@ -544,7 +489,8 @@ def publish(folder, outdir, log=None, note_file=None, regime_map=None):
     readings, failed = read_readings(folder)
     for f in failed:
         sys.stderr.write("paper_study.py: no readings: %s\n" % f)
-    velocity = _spec(c).get("shear", {}).get("velocity", 0.004)
+    shear = _spec(c).get("shear", {})
+    velocity = (shear.get("velocities") or [shear.get("velocity", 0.004)])[0]
     why = causes(items, readings, cells, velocity)
     for s in items:
         s["cause"] = why.get(s["topic"])

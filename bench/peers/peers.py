@@ -572,7 +572,7 @@ def faster_peer_ratio(by):
     """gouge's median over the faster of LIGGGHTS and LAMMPS (None without either)."""
     rates = [by[c]["median"] for c in MD_PEERS if c in by and by[c]["median"]]
     gouge = by.get("gouge", {}).get("median")
-    return gouge / max(rates) if rates and gouge else None
+    return gouge / max(rates) if len(rates) == len(MD_PEERS) and gouge else None
 
 
 def print_table(rows, codes, args):
@@ -711,6 +711,8 @@ def main():
         ap.error("--steps must be >= 2 and --repeats >= 1")
     args.workdir = os.path.abspath(args.workdir)
     args.dem = os.path.abspath(args.dem)
+    if args.before_label != "before" and not args.dem_before:
+        ap.error("--before-label names the column of --dem-before, which is missing")
     if args.dem_before:
         args.dem_before = os.path.abspath(args.dem_before)
         LABEL["before"] = "gouge@" + args.before_label

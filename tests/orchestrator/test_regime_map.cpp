@@ -123,9 +123,10 @@ TEST(RegimeMapSpec, AStudyWithoutTheNewKeysKeepsItsShearObjectAndSoItsIds) {
 }
 
 // The run ids are the study's identity: a run keeps its id across builds, so a published result
-// names the run it came from. These are ids of the paper study as published in docs/paper-study
-// (run 2026-12-17 with the build of afade0e, before the regime-map keys existed): the plan of
-// today's code must give exactly them.
+// names the run it came from. These are ids of the paper study run 2026-12-17 with the build of
+// afade0e, before the regime-map keys existed: its consolidations and references (from that
+// study's database) and three perturbed runs that docs/paper-study/drops.csv names. Today's plan
+// must still contain them, with the same number of runs of each kind.
 TEST(RegimeMapSpec, ThePaperStudysRunIdsAreTheOnesItsPublishedResultsName) {
     const campaign::Spec s =
         campaign::read_spec(std::string(GOUGE_SOURCE_DIR) + "/campaigns/paper.json");

@@ -21,7 +21,7 @@ import subprocess  # noqa: E402
 import tempfile  # noqa: E402
 import unittest  # noqa: E402
 
-from reports import paper_causes, paper_study  # noqa: E402
+from reports import paper_causes, paper_readings, paper_study  # noqa: E402
 from test_reports import make_campaign  # noqa: E402
 
 PAPER_STUDY = os.path.join(ROOT, "reports", "paper_study.py")
@@ -174,105 +174,181 @@ class Pieces(unittest.TestCase):
 
 
 def mu_row(p, reading, mean, p5, p95, phase="steady", in_range=0.0):
-    return {"pressure_mpa": p, "phase": phase, "reading": reading, "mean": mean, "p5": p5,
-            "p95": p95, "in_range": in_range, "t_begin": 1.0, "t_end": 9.0,
-            "supported": 0 if reading == "sum_normal" else 1,
-            "offered": None if phase != "steady" else
+    return {"pressure_mpa": p, "velocity": 0.004, "phase": phase, "reading": reading,
+            "mean": mean, "p5": p5, "p95": p95, "in_range": in_range, "t_begin": 1.0,
+            "t_end": 9.0, "supported": 0 if reading == "sum_normal" else 1,
+            "offered": None if phase != "steady" or p5 is None else
             int(reading != "sum_normal" and 0.1 <= p5 and p95 <= 0.3)}
 
 
-def energy_row(p, background, threshold, b=1.75, b_err=0.02, selection="all", k="total"):
+def energy_row(p, background, threshold, b=1.75, b_err=0.02, selection="all", k="total",
+               span="W"):
     return {"pressure_mpa": p, "k_series": k, "background": background, "thickness": "blocks",
-            "span": "W", "selection": selection, "n": 40, "b": b, "b_err": b_err, "r2": 0.9,
+            "span": span, "selection": selection, "n": 40, "b": b, "b_err": b_err, "r2": 0.9,
             "noise_floor": 1e-8, "threshold_amplitude": threshold}
 
 
-def differs(topic, ours="x"):
-    return {"topic": topic, "verdict": "differs", "ours": ours}
+def rs_rows(p, group, floor, medians):
+    return [{"pressure_mpa": p, "contact_group": group, "amplitude": a, "median_excess": m,
+             "noise_floor": floor, "above_floor": None if floor is None else int(m > floor)}
+            for a, m in medians]
+
+
+def differs(topic, ours="x", **basis):
+    return {"topic": topic, "verdict": "differs", "ours": ours, "basis": basis}
+
+
+def cause(statement, readings=None, cells=None):
+    tables = {"mu": [], "rs": [], "energy": []}
+    tables.update(readings or {})
+    return paper_causes.causes([statement], tables, cells)[statement["topic"]]
+
+
+MU40 = dict(kind="mu_level", pressure=40.0, range=[0.1, 0.3])
+MU4 = dict(kind="mu_level", pressure=4.0, range=[0.2, 0.3])
 
 
 class Causes(unittest.TestCase):
     """reports/paper_causes.py on readings whose answer is known."""
 
-    def test_mu_outside_the_range_is_not_reproduced_and_names_the_sum_reading(self):
-        readings = {"mu": [mu_row(40.0, "driver", 0.49, 0.47, 0.51),
-                           mu_row(40.0, "mean_normal", 0.49, 0.47, 0.51),
-                           mu_row(40.0, "sum_normal", 0.245, 0.235, 0.255),
-                           mu_row(40.0, "driver", 0.4, 0.09, 0.5, "loading", 0.156)],
-                    "rs": [], "energy": []}
-        why = paper_causes.causes([differs("μ level at 40 MPa")], readings)
-        text = why["μ level at 40 MPa"]
+    def test_mu_outside_the_range_is_not_reproduced_and_places_each_reading(self):
+        mu = [mu_row(40.0, "driver", 0.49, 0.47, 0.51),
+              mu_row(40.0, "mean_normal", 0.49, 0.47, 0.51),
+              mu_row(40.0, "substrate", None, None, None),  # a run file before version 5
+              mu_row(40.0, "sum_normal", 0.245, 0.235, 0.255),
+              mu_row(40.0, "driver", 0.4, 0.09, 0.5, "loading", 0.156)]
+        text = cause(differs("μ level at 40 MPa", **MU40), {"mu": mu})
         self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
-        self.assertIn("0.235–0.255", text)  # the sum reading, named and not offered
-        self.assertIn("16 %", text)         # the loading phase's share in 0.1-0.3
-        self.assertNotIn("0.4 (", text)      # the loading phase is not a steady reading
+        self.assertIn("the driver's own, mean 0.490, lies above 0.3 (p5–p95 0.470–0.510)", text)
+        self.assertIn("Without samples (run files older than version 5): substrate", text)
+        self.assertIn("sum of both blocks' normal stresses, half the mean's reading by "
+                      "arithmetic, lies inside 0.1–0.3 (p5–p95 0.235–0.255)", text)
+        self.assertIn("spends 16 % of its samples in 0.1–0.3", text)
+        self.assertNotIn("0.400 (", text)  # the loading phase is not a steady reading
 
-    def test_an_offered_mu_reading_is_the_cause(self):
-        readings = {"mu": [mu_row(4.0, "substrate", 0.2, 0.15, 0.25)], "rs": [], "energy": []}
-        text = paper_causes.causes([differs("μ level at 4 MPa")], readings)["μ level at 4 MPa"]
-        self.assertFalse(text.startswith(paper_causes.NOT_REPRODUCED), text)
-        self.assertIn("substrate", text)
+    def test_a_reading_in_the_statements_own_range_is_the_cause(self):
+        inside_wide = [mu_row(4.0, "substrate", 0.17, 0.15, 0.19)]  # in 0.1-0.3, not 0.2-0.3
+        text = cause(differs("μ level at 4 MPa", **MU4), {"mu": inside_wide})
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("lies below 0.2", text)
+        inside = [mu_row(4.0, "substrate", 0.25, 0.22, 0.28)]
+        text = cause(differs("μ level at 4 MPa", **MU4), {"mu": inside})
+        self.assertTrue(text.startswith("Measured cause: the reading the substrate's"), text)
 
     def test_threshold_cause_follows_the_papers_background(self):
-        agree = {"mu": [], "rs": [], "energy": [energy_row(40.0, "control", 5e-7),
-                                                 energy_row(40.0, "steady", 2e-6),
-                                                 energy_row(40.0, "before", 5e-7)]}
-        text = paper_causes.causes([differs("threshold at 40 MPa")], agree)["threshold at 40 MPa"]
-        self.assertIn("1 of its 2 readings", text)
-        below = {"mu": [], "rs": [], "energy": [energy_row(40.0, "control", 5e-7),
-                                                 energy_row(40.0, "steady", 1e-6)]}
-        text = paper_causes.causes([differs("threshold at 40 MPa")], below)["threshold at 40 MPa"]
+        basis = dict(kind="energy_threshold", pressure=40.0, bound=1e-6)
+        agree = [energy_row(40.0, "control", 5e-7), energy_row(40.0, "steady", 2e-6),
+                 energy_row(40.0, "before", 5e-7)]
+        text = cause(differs("threshold at 40 MPa", **basis), {"energy": agree})
+        self.assertTrue(text.startswith("Measured cause: the reading of E"), text)
+        self.assertIn("above 1e-06 L0 in 1 of 2 readings", text)
+        below = [energy_row(40.0, "control", 5e-7), energy_row(40.0, "steady", 1e-6),
+                 energy_row(40.0, "before", None)]  # never above the floor: no threshold
+        text = cause(differs("threshold at 40 MPa", **basis), {"energy": below})
         self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("K_0 before: never above it", text)
+        only_today = [energy_row(40.0, "control", 5e-7)]
+        text = cause(differs("threshold at 40 MPa", **basis), {"energy": only_today})
+        self.assertTrue(text.startswith("Not traced"), text)
 
-    def test_exponent_cause_spans_the_readings_above_the_floor(self):
+    def test_exponent_cause_applies_the_statements_rule(self):
+        basis = dict(kind="exponent", pressure=None)
         energy = [energy_row(None, "control", None, 1.70, 0.02, "above_floor"),
-                  energy_row(None, "steady", None, 1.80, 0.05, "above_floor"),
-                  energy_row(None, "steady", None, 1.2, 0.3, "all")]  # not above the floor
-        text = paper_causes.causes([differs("E ∝ Δτ² (all pressures)")],
-                                   {"mu": [], "rs": [], "energy": energy})
-        text = text["E ∝ Δτ² (all pressures)"]
-        self.assertIn("b = 1.70 ± 0.02 (n = 40) to 1.80 ± 0.05 (n = 40)", text)
-        self.assertIn("4–15 standard errors", text)  # (2 - 1.8) / 0.05 and (2 - 1.7) / 0.02
+                  energy_row(None, "steady", None, 1.75, 0.05, "above_floor", span="W+extension"),
+                  energy_row(None, "before", None, 1.70, 0.0, "above_floor"),  # no error bar
+                  energy_row(None, "steady", None, 1.2, 0.3, "all")]
+        text = cause(differs("E ∝ Δτ² (all pressures)", **basis), {"energy": energy})
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("b from 1.70 ± 0.02 (n = 40; total K, K_0 control, W)", text)
+        self.assertIn("to 1.75 ± 0.05 (n = 40; total K, K_0 steady, W+extension)", text)
+        self.assertIn("5–15 standard errors below 2", text)  # 0.25 / 0.05 and 0.3 / 0.02
+        self.assertIn("Over all events (the small E near the floor included) b spans 1.20", text)
+        energy.append(energy_row(None, "before", None, 1.85, 0.02, "above_floor", k="bulk"))
+        text = cause(differs("E ∝ Δτ² (all pressures)", **basis), {"energy": energy})
+        self.assertTrue(text.startswith("Measured cause"), text)  # |1.85 - 2| <= 0.2
+        self.assertIn("1.85 ± 0.02", text)
 
-    def test_rs_cause_per_group_against_its_floor(self):
-        rows = [{"pressure_mpa": 4.0, "contact_group": g, "amplitude": a, "median_excess": m,
-                 "noise_floor": f, "above_floor": int(m > f)}
-                for g, f in (("all", 0.05), ("gouge_gouge", 0.06))
-                for a, m in ((1e-6, 0.02), (6e-6, 0.03), (4e-5, 0.2))]
-        text = paper_causes.causes([differs("R_s at 4 MPa")], {"mu": [], "rs": rows,
-                                                                "energy": []})["R_s at 4 MPa"]
-        self.assertIn("gouge–gouge: median peak excess 0.03–0.2", text)
-        self.assertIn("above it from A = 4e-05", text)
-        self.assertIn("(0.06–0.06) is at least the mixed count's (0.05)", text)
+    def test_rs_cause_applies_the_statements_rule_per_group(self):
+        basis = dict(kind="rs", pressure=4.0)
+        medians = [(1e-6, 0.02), (6e-6, 0.03), (4e-5, 0.2)]
+        rows = rs_rows(4.0, "all", 0.05, medians) + rs_rows(4.0, "gouge_gouge", 0.06, medians) \
+            + rs_rows(4.0, "gouge_hcp", None, medians)  # no twins' floor: not judged
+        text = cause(differs("R_s at 4 MPa", **basis), {"rs": rows})
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        self.assertIn("gouge–gouge (floor 0.06): median peak excess at A ≥ 6e-6 up to 0.2, 3.3× "
+                      "the floor; above its floor at A = 4e-05", text)
+        self.assertNotIn("gouge–hcp", text)
+        self.assertIn("No group rises to 10× its own floor", text)
+        loud = rs_rows(4.0, "gouge_block", 0.01, [(1e-6, 0.005), (6e-6, 0.2), (4e-5, 0.5)])
+        text = cause(differs("R_s at 4 MPa", **basis), {"rs": rows + loud})
+        self.assertEqual(text, "Measured cause: counted per interaction group, gouge–block "
+                               "reproduces it.")
 
-    def test_regime_cause_reads_the_maps_cell(self):
+    def test_regime_cause_reads_the_maps_cells(self):
         cells = [{"source": "this study", "pressure_mpa": p, "velocity": 0.004, "class": c,
                   "slips": n, "drive_distance": 0.25, "k_jump": k, "borderline": False}
                  for p, c, n, k in ((4.0, "transitional", 40, 25.0),
                                     (40.0, "stick-slip", 11, 1274.0))]
-        cells += [{"source": "paper", "pressure_mpa": 4.0, "velocity": 0.004,
-                   "class": "steady sliding"},
-                  {"source": "paper", "pressure_mpa": 40.0, "velocity": 0.004,
-                   "class": "stick-slip"}]
-        none = {"mu": [], "rs": [], "energy": []}
-        text = paper_causes.causes([differs("regime at 4 MPa")], none, cells)["regime at 4 MPa"]
-        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED), text)
+        cells.append({"source": "paper", "pressure_mpa": 4.0, "velocity": 0.004,
+                      "class": "steady sliding"})
+        steady = dict(kind="regime", pressure=4.0, paper_class="steady sliding")
+        text = cause(differs("regime at 4 MPa", **steady), cells=cells)
+        self.assertTrue(text.startswith(paper_causes.NOT_REPRODUCED + ": no cell of the "
+                                        "regime map is steady sliding at V = 0.004"), text)
         self.assertIn("is transitional: 40 slips over D = 0.25 L0", text)
-        self.assertIn("None of the map's 2 cells", text)  # the paper's points are not cells
-        self.assertIn("stick-slip needs σn ≥ 40 MPa", text)
-        text = paper_causes.causes([differs("regime at 40 MPa")], none, cells)["regime at 40 MPa"]
-        self.assertTrue(text.startswith("The map's cell is stick-slip, as the paper says"), text)
+        self.assertIn("4 MPa transitional, 40 MPa stick-slip", text)
+        self.assertIn("Over its 2 cells", text)  # the paper's point is not a cell
+        stick = dict(kind="regime", pressure=40.0, paper_class="stick-slip")
+        text = cause(differs("regime at 40 MPa", **stick), cells=cells)
+        self.assertTrue(text.startswith("The regime map's layer reproduces"), text)
+        text = cause(differs("regime at 40 MPa", **stick))
+        self.assertIn("no regime map with a cell at 40 MPa", text)
 
-    def test_agreeing_statements_get_no_cause(self):
+    def test_clock_cause_compares_the_medians_with_the_floor(self):
+        basis = dict(kind="clock_advance", pressure=40.0, floor=0.074,
+                     medians=[[2e-6, 0.08], [6e-6, 0.042]])
+        text = cause(differs("clock advance at 40 MPa", **basis))
+        self.assertIn("At A = 6e-06 the median advance stays within the twins' floor of 0.074",
+                      text)
+        self.assertIn("At A = 2e-06, below the paper's 6e-6, the advance already exceeds", text)
+
+    def test_statements_without_a_reading_are_not_traced_and_agreeing_ones_get_nothing(self):
+        text = cause(differs("K jumps at 40 MPa", kind=None))
+        self.assertTrue(text.startswith("Not traced"), text)
+        text = cause(differs("μ level at 40 MPa", **MU40))  # no mu readings in the campaign
+        self.assertTrue(text.startswith("Not traced: the campaign has no readings"), text)
         why = paper_causes.causes([{"topic": "regime at 40 MPa", "verdict": "agrees"}],
                                   {"mu": [], "rs": [], "energy": []})
         self.assertEqual(why, {})
+
+    def test_a_regime_map_without_its_columns_is_refused(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+            f.write("pressure_mpa,velocity\n4,0.004\n")
+        try:
+            with self.assertRaises(ValueError) as e:
+                paper_causes.read_regime_cells(f.name)
+            self.assertIn("class", str(e.exception))
+        finally:
+            os.unlink(f.name)
+
+
+class Readings(unittest.TestCase):
+    def test_tables_show_nulls_as_dashes_and_every_amplitude_when_none_is_listed(self):
+        tables = {"mu": [mu_row(4.0, "substrate", None, None, None)],
+                  "rs": rs_rows(4.0, "all", 0.05, [(3e-6, 0.02), (5e-5, 0.2)]),
+                  "energy": [energy_row(40.0, "steady", None, None, None, "above_floor")]}
+        text = "\n".join(paper_readings.readings_section(tables))
+        self.assertIn("| 4 | 0.004 | steady | substrate | — | —–— |", text)
+        self.assertIn("| MPa | group | floor | 3e-06 | 5e-05 |", text)
+        self.assertIn("| 4 | all | 0.05 | 0.02 | 0.2* |", text)
+        self.assertIn("| total | steady | W | 40 | — ± — (40) | — |", text)
 
 
 def main():
     suite = unittest.defaultTestLoader.loadTestsFromTestCase(Published)
     suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Pieces))
     suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Causes))
+    suite.addTests(unittest.defaultTestLoader.loadTestsFromTestCase(Readings))
     result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
     failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
     print("%d passed, %d failed" % (result.testsRun - failed - len(result.skipped), failed))
