@@ -7,6 +7,7 @@ add_library(gouge_orchestrator STATIC
     plan/remaining.cpp
     plan/preflight.cpp
     measure/measures.cpp
+    measure/statistics.cpp
     measure/weakening.cpp
     measure/thresholds.cpp
     measure/compare.cpp

@@ -1,6 +1,7 @@
 #include "measure/compare.hpp"
 
 #include "core/errors.hpp"
+#include "measure/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,13 +23,6 @@ double number(const db::Value& v) {
     if (auto* d = std::get_if<double>(&v)) return *d;
     if (auto* n = std::get_if<std::int64_t>(&v)) return static_cast<double>(*n);
     return NAN;
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Least-squares slope of y against x (NaN below two distinct x).

@@ -13,14 +13,13 @@ namespace gouge::measure {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double slack = 1e-12;  // t0, as against_control's
 
 // The samples of `s` in [from, to].
 Series slice(const Series& s, double from, double to) {
     Series out(s.names);
     const auto& t = s.column("time");
     for (size_t k = 0; k < t.size(); ++k) {
-        if (t[k] < from - slack || t[k] > to + slack) continue;
+        if (t[k] < from - time_slack || t[k] > to + time_slack) continue;
         for (size_t c = 0; c < s.columns.size(); ++c) out.columns[c].push_back(s.columns[c][k]);
     }
     return out;
@@ -46,7 +45,7 @@ double energy(const Series& pert, const Series& control, const Choice& c, double
     double e = 0, prev_t = NAN, prev_drive = NAN;
     for (size_t k = 0; k < tp.size(); ++k) {
         const double t = tp[k];
-        if (t < wb - slack || t > std::max(we, xe) + slack) continue;
+        if (t < wb - time_slack || t > std::max(we, xe) + time_slack) continue;
         const auto it = control_at.find(sp[k]);
         if (it == control_at.end()) continue;
         double de = 0;
@@ -58,7 +57,7 @@ double energy(const Series& pert, const Series& control, const Choice& c, double
         }
         prev_t = t;
         prev_drive = drive[k];
-        if (t <= end + slack) e += de;
+        if (t <= end + time_slack) e += de;
     }
     return e;
 }

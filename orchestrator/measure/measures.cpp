@@ -25,7 +25,7 @@ void measure_weakening(db::Measures& m, const PairedSamples& p, double wb, doubl
     // The run ends at the step nearest xe: the extension is measured up to its last sample.
     m.extension_end = p.t_all.back();
     m.friction_drop_cycle = max_moving_mean(p.t_all, p.dmu, cycle_periods * period, wb, we);
-    if (m.extension_end > we + 1e-12) {
+    if (m.extension_end > we + time_slack) {
         m.friction_deficit = interval_mean(p.t_all, p.dmu, we, m.extension_end);
         if (!p.t_rs.empty())
             m.rs_excess_end =
@@ -63,7 +63,7 @@ db::Measures against_control(const Series& pert, const Series& ref, double wb, d
     double energy_after = 0;
     for (size_t k = 0; k < tp.size(); ++k) {
         const double t = tp[k];
-        if (t < wb - 1e-12 || t > std::max(we, xe) + 1e-12) continue;
+        if (t < wb - time_slack || t > std::max(we, xe) + time_slack) continue;
         const auto it = ref_at.find(sp[k]);
         if (it == ref_at.end()) continue;
         const size_t j = it->second;
@@ -83,7 +83,7 @@ db::Measures against_control(const Series& pert, const Series& ref, double wb, d
         }
         prev_t = t;
         prev_drive = drive[k];
-        if (t > we + 1e-12) {  // the extension after W
+        if (t > we + time_slack) {  // the extension after W
             energy_after += de;
             continue;
         }

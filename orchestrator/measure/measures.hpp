@@ -11,8 +11,8 @@
 //   energy_integral      = sum over W of (K_pert - K_ref) * dt
 //   rs_peak, rs_final    = max over W and last value in W of the perturbed slip/stick ratio
 //
-// Over W and the extension to xe (the run's end, up to its last sample at or before xe + 1e-12;
-// measure/weakening.hpp has the functions):
+// Over W and the extension to xe (the run's end, up to its last sample at or before xe +
+// time_slack; measure/weakening.hpp has the functions):
 //   friction_drop_cycle  = max over W of the mean of (mu_ref - mu_pert) over 3 periods
 //   friction_deficit     = mean of (mu_ref - mu_pert) over the extension [we, xe]
 //   energy_release_after = the sum of E's terms over the extension

@@ -1,5 +1,7 @@
 #include "measure/readings.hpp"
 
+#include "measure/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,15 +12,6 @@ namespace gouge::measure {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double slack = 1e-12;  // t0: window ends that miss a sample by round-off
-
-// numpy's default percentile (linear between the order statistics) of a sorted non-empty vector.
-double percentile(const std::vector<double>& sorted, double q) {
-    const double pos = q / 100.0 * static_cast<double>(sorted.size() - 1);
-    const size_t lo = static_cast<size_t>(std::floor(pos));
-    const size_t hi = std::min(lo + 1, sorted.size() - 1);
-    return sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - static_cast<double>(lo));
-}
 
 MuReading summarise(const std::string& phase, const std::string& reading,
                     const std::vector<double>& t, const std::vector<double>& mu, double from,
@@ -26,7 +19,8 @@ MuReading summarise(const std::string& phase, const std::string& reading,
     MuReading r{phase, reading, from, to, 0, nan, nan, nan, nan};
     std::vector<double> v;
     for (size_t k = 0; k < t.size(); ++k)
-        if (t[k] >= from - slack && t[k] <= to + slack && std::isfinite(mu[k])) v.push_back(mu[k]);
+        if (t[k] >= from - time_slack && t[k] <= to + time_slack && std::isfinite(mu[k]))
+            v.push_back(mu[k]);
     if (v.empty()) return r;
     r.samples = static_cast<int>(v.size());
     double sum = 0, inside = 0;
@@ -36,7 +30,6 @@ MuReading summarise(const std::string& phase, const std::string& reading,
     }
     r.mean = sum / static_cast<double>(v.size());
     r.in_range = inside / static_cast<double>(v.size());
-    std::sort(v.begin(), v.end());
     r.p5 = percentile(v, 5);
     r.p95 = percentile(v, 95);
     return r;
@@ -101,10 +94,10 @@ std::vector<GroupExcess> group_excess(const Series& pert, const Series& control,
         const auto &rp = pert.column(column), &rc = control.column(column);
         GroupExcess g{group, nan, nan};
         for (size_t k = 0; k < tp.size(); ++k) {
-            if (tp[k] < wb - slack || tp[k] > std::max(we, xe) + slack) continue;
+            if (tp[k] < wb - time_slack || tp[k] > std::max(we, xe) + time_slack) continue;
             const auto it = control_at.find(sp[k]);
             if (it == control_at.end() || !std::isfinite(rp[k])) continue;
-            if (tp[k] <= we + slack)
+            if (tp[k] <= we + time_slack)
                 g.rs_peak = std::isnan(g.rs_peak) ? rp[k] : std::max(g.rs_peak, rp[k]);
             if (!std::isfinite(rc[it->second])) continue;
             const double d = rp[k] - rc[it->second];

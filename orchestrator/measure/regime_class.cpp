@@ -1,5 +1,7 @@
 #include "measure/regime_class.hpp"
 
+#include "measure/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,9 +11,8 @@ namespace gouge::measure {
 
 namespace {
 
-constexpr double slack = 1e-12;
-
-double median(std::vector<double> x) {
+// The regimes' medians are the 50th percentile (linear between the middle two), as numpy's.
+double median50(std::vector<double> x) {
     return percentile(std::move(x), 50.0);
 }
 
@@ -43,7 +44,7 @@ Window window_of(const Series& s, double from, double to) {
     const std::vector<double>* bulk = has_bulk ? &s.column("kinetic_energy_bulk") : nullptr;
     Window w;
     for (size_t i = 0; i < t.size(); ++i) {
-        if (t[i] < from - slack || t[i] > to + slack) continue;
+        if (t[i] < from - time_slack || t[i] > to + time_slack) continue;
         w.t.push_back(t[i]);
         w.mu.push_back(mu[i]);
         w.sigma.push_back(sigma[i]);
@@ -62,8 +63,8 @@ double spread_error(const Window& w, double from, double to) {
     for (int b = 0; b < spread_blocks; ++b) {
         std::vector<double> mu;
         for (size_t i = 0; i < w.t.size(); ++i)
-            if (w.t[i] >= from + b * width - slack &&
-                (w.t[i] < from + (b + 1) * width - slack || b == spread_blocks - 1))
+            if (w.t[i] >= from + b * width - time_slack &&
+                (w.t[i] < from + (b + 1) * width - time_slack || b == spread_blocks - 1))
                 mu.push_back(w.mu[i]);
         if (mu.size() >= 2) spreads.push_back(percentile(mu, 95) - percentile(mu, 5));
     }
@@ -107,16 +108,6 @@ std::string regime_name(Regime r) {
     return "";
 }
 
-double percentile(std::vector<double> x, double p) {
-    std::erase_if(x, [](double v) { return !std::isfinite(v); });  // NaN has no order
-    if (x.empty()) return NAN;
-    std::sort(x.begin(), x.end());
-    const double pos = p / 100.0 * static_cast<double>(x.size() - 1);
-    const size_t lo = static_cast<size_t>(std::floor(pos));
-    const size_t hi = std::min(lo + 1, x.size() - 1);
-    return x[lo] + (pos - static_cast<double>(lo)) * (x[hi] - x[lo]);
-}
-
 std::vector<double> k_jumps(const std::vector<double>& t, const std::vector<double>& k,
                             const std::vector<std::pair<double, double>>& slips) {
     const double within = SlipRule{}.within;
@@ -127,7 +118,7 @@ std::vector<double> k_jumps(const std::vector<double>& t, const std::vector<doub
             in_slip = in_slip || (t[i] >= a - within && t[i] <= b + k_background_after);
         if (!in_slip) outside.push_back(k[i]);
     }
-    const double background = median(outside.empty() ? k : outside);
+    const double background = median50(outside.empty() ? k : outside);
     for (const auto& [a, b] : slips) {
         double peak = -std::numeric_limits<double>::infinity();
         for (size_t i = 0; i < t.size(); ++i)
@@ -153,7 +144,7 @@ RegimeCell classify_regime(const Series& s, double shear_start, double shear_end
     c.slip_rate_se = std::sqrt(std::max(1.0, double(c.slips))) / c.window_distance;
     const std::vector<double> jumps = k_jumps(w.t, w.k, events);
     if (!jumps.empty()) {
-        c.k_jump = median(jumps);
+        c.k_jump = median50(jumps);
         std::vector<double> logs;
         for (double j : jumps) logs.push_back(std::log10(j));
         c.k_jump_log_se = logs.size() < 2 ? std::numeric_limits<double>::infinity()

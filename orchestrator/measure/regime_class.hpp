@@ -47,11 +47,6 @@ struct RegimeCell {
     std::vector<std::string> borderline_rules;  // slip_rate, k_jump, mu_spread
 };
 
-// The p-th percentile (0..100) of x with linear interpolation between order statistics (numpy's
-// default); NaN for no values.
-// The p-th percentile of the finite values of x (linear between ranks); NaN when none is finite.
-double percentile(std::vector<double> x, double p);
-
 // The K jumps of `slips` in (t, k): each slip's peak over the median K outside every slip.
 std::vector<double> k_jumps(const std::vector<double>& t, const std::vector<double>& k,
                             const std::vector<std::pair<double, double>>& slips);

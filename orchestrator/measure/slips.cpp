@@ -1,5 +1,7 @@
 #include "measure/slips.hpp"
 
+#include "measure/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +14,7 @@ std::vector<std::pair<double, double>> slips(const std::vector<double>& t,
     size_t i = 0;
     while (i + 1 < n) {
         size_t j = i;  // the last sample within `within` after i
-        while (j + 1 < n && t[j + 1] <= t[i] + rule.within + 1e-12) ++j;
+        while (j + 1 < n && t[j + 1] <= t[i] + rule.within + time_slack) ++j;
         size_t k = i;
         for (size_t q = i; q <= j; ++q)
             if (mu[q] < mu[k]) k = q;
@@ -21,7 +23,7 @@ std::vector<std::pair<double, double>> slips(const std::vector<double>& t,
             continue;
         }
         size_t a = i;  // the first sample within `within` before i
-        while (a > 0 && t[a - 1] >= t[i] - rule.within - 1e-12) --a;
+        while (a > 0 && t[a - 1] >= t[i] - rule.within - time_slack) --a;
         size_t start = a;  // the peak before the fall: the largest mu up to the drop's bottom
         for (size_t q = a; q <= k; ++q)
             if (mu[q] > mu[start]) start = q;

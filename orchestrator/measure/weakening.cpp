@@ -78,13 +78,4 @@ std::optional<double> threshold_amplitude(const std::vector<double>& amplitudes,
     return found;
 }
 
-double median(std::vector<double> v) {
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }),
-            v.end());  // not measured (NULL): left out, and sort needs an ordering
-    if (v.empty()) return nan;
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace gouge::measure

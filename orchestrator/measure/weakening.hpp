@@ -13,6 +13,8 @@
 //   threshold amplitude  = the smallest A whose measure, and that of every larger A, exceeds the
 //                          noise floor 3 × twin spread
 
+#include "measure/statistics.hpp"
+
 #include <optional>
 #include <vector>
 
@@ -39,7 +41,5 @@ double twin_spread(const std::vector<double>& twin_values);
 // floor is not finite.
 std::optional<double> threshold_amplitude(const std::vector<double>& amplitudes,
                                           const std::vector<double>& values, double floor);
-
-double median(std::vector<double> v);  // of the finite values; NaN if there are none
 
 }  // namespace gouge::measure

@@ -3,6 +3,7 @@
 // transitional, and two slips in the window (the rate rule's threshold) are borderline.
 
 #include "measure/regime_class.hpp"
+#include "measure/statistics.hpp"
 
 #include <gtest/gtest.h>
 
