@@ -86,7 +86,7 @@ def mu_cause(basis, readings, velocity):
                             MU_LABEL["sum_normal"], _where(r, lo, hi)))
     for r in rows:
         if r["phase"] == "loading" and r["reading"] == "driver" and _finite(r.get("in_range")):
-            text.append("On its rise before the peak (%.3g–%.3g t0) μ %s." % (
+            text.append("From the start of shear to μ's largest value (%.3g–%.3g t0), μ %s." % (
                 r["t_begin"], r["t_end"],
                 "spends %.0f %% of its samples in 0.1–0.3" % (100 * r["in_range"])
                 if r["in_range"] > 0 else "never enters 0.1–0.3"))
@@ -210,8 +210,12 @@ def exponent_cause(basis, readings):
         return None
     passing = [r for r in fits if exponent_agrees(r["b"], r["b_err"])]
     if passing:
-        return "Measured cause: the reading of E. %s give b within the statement's rule." % (
-            "; ".join(_fit(r) for r in passing))
+        paper = [r for r in passing if r["background"] in PAPER_BACKGROUNDS]
+        return ("Measured cause: the reading of E. Over the events above their twins' floor, %d "
+                "of the %d readings give b within the statement's rule (|b − 2| ≤ max(3 se, 0.2))"
+                "%s: %s." % (len(passing), len(fits), ", %d of them with the paper's background "
+                             "K_0 (the reference's)" % len(paper) if paper else "",
+                             "; ".join(_fit(r) for r in passing)))
     lo, hi = min(fits, key=lambda r: r["b"]), max(fits, key=lambda r: r["b"])
     sigmas = [abs(2.0 - r["b"]) / r["b_err"] for r in fits if r["b_err"] > 0]
     text = ["%s by any of the %d readings of E fitted over the events above their twins' floor "

@@ -266,6 +266,8 @@ class Causes(unittest.TestCase):
         energy.append(energy_row(None, "before", None, 1.85, 0.02, "above_floor", k="bulk"))
         text = cause(differs("E ∝ Δτ² (all pressures)", **basis), {"energy": energy})
         self.assertTrue(text.startswith("Measured cause"), text)  # |1.85 - 2| <= 0.2
+        self.assertIn("1 of the 4 readings give b within the statement's rule", text)
+        self.assertIn("1 of them with the paper's background K_0", text)
         self.assertIn("1.85 ± 0.02", text)
 
     def test_rs_cause_applies_the_statements_rule_per_group(self):
