@@ -11,7 +11,8 @@ jumps, the persistent deficit, the drop's growth) are said to be not traced.
 """
 
 import csv
-import math
+
+from reports.make_report import finite as _finite
 
 NOT_REPRODUCED = "Not reproduced with the paper's constants"
 NOT_TRACED = ("Not traced: no reading beside the stored measures bears on this statement; its "
@@ -42,10 +43,6 @@ def rs_agrees(medians, floor):
 
 
 # --- helpers -------------------------------------------------------------------------------------
-
-def _finite(v):
-    return isinstance(v, (int, float)) and math.isfinite(v)
-
 
 def _same(a, b):
     if _finite(a) and _finite(b):

@@ -4,7 +4,7 @@ four ways, R_s per interaction group, the exponent b per reading of E. The rows 
 (docs/reference/database.md, "Readings (schema 5)").
 """
 
-import math
+from reports.make_report import finite
 
 # The amplitudes (L0) the R_s table shows, where the campaign has them: both sides of the paper's
 # statement (no change up to 1e-6, a profound one from 6e-6). Without any of them, every amplitude.
@@ -12,7 +12,7 @@ RS_SHOWN = (1e-7, 1e-6, 6e-6, 1e-5, 2e-5, 4e-5)
 
 
 def _cell(v, form="%.3g"):
-    return form % v if isinstance(v, (int, float)) and math.isfinite(v) else "—"
+    return form % v if finite(v) else "—"
 
 
 def _pressure_key(r):
