@@ -25,11 +25,16 @@ add_library(gouge_solver STATIC
     scene/lattice_gas.cpp
     scene/space_filling.cpp
     scene/sheared_layer.cpp
+    domain/slabs.cpp
+    domain/ordered_gather.cpp
+    domain/subdomain.cpp
+    domain/ghost_exchange.cpp
 )
 target_include_directories(gouge_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gouge_solver
-    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
+    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX MPI::MPI_CXX
+           ${HDF5_C_LIBRARIES}
     PRIVATE gouge_warnings)
 # Eigen stays scalar: its arithmetic is then the same whatever -march says (the solver's own SIMD
 # loops do the vector work), and GCC 12's AVX-512 headers raise no false warnings inside Eigen.

@@ -52,6 +52,28 @@ gouge_test_tier(restart)
 gouge_test_tier(cli)
 gouge_test_tier(orchestrator gouge_orchestrator)
 
+# The tier of a run spread over ranks (tests/mpi): one executable with its own main(), run under
+# mpirun at 1, 2 and 3 ranks (oversubscribed on a small machine). Without mpirun these tests fail,
+# naming the package; they never skip.
+file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+add_executable(test_mpi ${mpi_sources})
+target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_mpi PRIVATE gouge_solver GTest::gtest gouge_warnings)
+target_compile_definitions(test_mpi PRIVATE GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(test_mpi PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+foreach(ranks 1 2 3)
+    if(MPIEXEC_EXECUTABLE)
+        add_test(NAME mpi_ranks_${ranks}
+                 COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                         ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_mpi>)
+    else()
+        add_test(NAME mpi_ranks_${ranks} COMMAND sh -c
+                 "echo 'mpirun not found: install the Debian package openmpi-bin' >&2; exit 1")
+    endif()
+    set_tests_properties(mpi_ranks_${ranks} PROPERTIES LABELS mpi TIMEOUT 300
+                         ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()
+
 # The report scripts (Python, Debian's matplotlib/h5py/numpy) against a synthetic campaign.
 find_program(GOUGE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(GOUGE_PYTHON)

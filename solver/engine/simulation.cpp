@@ -66,6 +66,7 @@ void Simulation::prepare(const Mat3X* x_at_build) {
     bonds.drop_within(body, p.size());
     exclusions = bonds.exclusions(p.size());
     exclusions.body = body;
+    exclusions.ghost = ghosts;
     PairList fresh;
     build_pair_list(p, x_at_build ? *x_at_build : p.x, box, skin, exclusions, pairs, fresh);
     pairs = std::move(fresh);

@@ -63,6 +63,9 @@ public:
     // check); false runs the stages one after the other: the same bits, slower (for the test
     // that holds them equal).
     bool fuse_steps = true;
+    // A rank's part of a run spread over ranks (solver/domain/subdomain.hpp): per particle, 1 for
+    // a ghost, whose pairs with other ghosts the list leaves out. Empty for a whole run.
+    std::vector<std::uint8_t> ghosts;
 
     double time() const { return static_cast<double>(step) * dt; }
 

@@ -10,6 +10,8 @@
 namespace gouge {
 
 bool PairExclusions::excluded(Index i, Index j) const {
+    if (!ghost.empty() && ghost[static_cast<size_t>(i)] != 0 && ghost[static_cast<size_t>(j)] != 0)
+        return true;
     if (!body.empty() && body[static_cast<size_t>(i)] != 0 &&
         body[static_cast<size_t>(i)] == body[static_cast<size_t>(j)])
         return true;

@@ -45,6 +45,9 @@ struct PairExclusions {
     std::vector<Index> start;        // CSR by particle
     std::vector<Index> partner;      // ascending within each particle
     std::vector<std::int32_t> body;  // per particle, 0 or its rigid body (empty: none)
+    // Per particle, 1 for a ghost of a run spread over ranks (empty: none): the pairs of two
+    // ghosts are left out (solver/domain/subdomain.hpp).
+    std::vector<std::uint8_t> ghost;
     bool excluded(Index i, Index j) const;
 };
 
