@@ -29,6 +29,8 @@ add_library(gouge_solver STATIC
     domain/ordered_gather.cpp
     domain/subdomain.cpp
     domain/ghost_exchange.cpp
+    domain/slab_partition.cpp
+    domain/mpi_session.cpp
 )
 target_include_directories(gouge_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -61,17 +61,22 @@ target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_mpi PRIVATE gouge_solver GTest::gtest gouge_warnings)
 target_compile_definitions(test_mpi PRIVATE GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 target_compile_definitions(test_mpi PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-foreach(ranks 1 2 3)
+# Ranks x OpenMP threads per rank; threads that wait passively, as ranks share the cores.
+foreach(layout 1x1 2x1 3x1 2x2)
+    string(REPLACE "x" ";" parts ${layout})
+    list(GET parts 0 ranks)
+    list(GET parts 1 threads)
+    set(name mpi_ranks_${ranks}_threads_${threads})
     if(MPIEXEC_EXECUTABLE)
-        add_test(NAME mpi_ranks_${ranks}
+        add_test(NAME ${name}
                  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
                          ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_mpi>)
     else()
-        add_test(NAME mpi_ranks_${ranks} COMMAND sh -c
+        add_test(NAME ${name} COMMAND sh -c
                  "echo 'mpirun not found: install the Debian package openmpi-bin' >&2; exit 1")
     endif()
-    set_tests_properties(mpi_ranks_${ranks} PROPERTIES LABELS mpi TIMEOUT 300
-                         ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+    set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT 600
+                         ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive")
 endforeach()
 
 # The report scripts (Python, Debian's matplotlib/h5py/numpy) against a synthetic campaign.

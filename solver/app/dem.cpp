@@ -1,8 +1,11 @@
 // dem: one run of the solver. Thin: parse arguments, call the library, map errors to exit codes
-// (0 ok, 1 run failed, 2 bad input, 128 + signal when SIGINT or SIGTERM stopped it).
+// (0 ok, 1 run failed, 2 bad input, 128 + signal when SIGINT or SIGTERM stopped it). Under
+// mpirun one run is spread over the ranks (solver/domain): rank 0 writes the files and speaks.
 
 #include "core/errors.hpp"
 #include "core/stop.hpp"
+#include "domain/mpi_session.hpp"
+#include "domain/slab_partition.hpp"
 #include "engine/runner.hpp"
 #include "engine/skin_option.hpp"
 #include "io/cost_guard.hpp"
@@ -32,7 +35,14 @@ struct RunOptions {
     std::vector<double> checkpoint_at;
 };
 
-int run_command(const RunOptions& o) {
+// The info lines: the one rank that speaks.
+std::ostream& info(const domain::MpiSession& mpi) {
+    static std::ostringstream quiet;
+    quiet.str("");
+    return mpi.rank() == 0 ? std::cerr : quiet;
+}
+
+int run_command(const RunOptions& o, const domain::MpiSession& mpi) {
     if (o.threads > 0) omp_set_num_threads(o.threads);
     Simulation sim;
     nlohmann::json scene;
@@ -62,7 +72,7 @@ int run_command(const RunOptions& o) {
         origin = o.scene;
         if (!o.force) {
             const std::string warning = check_time_step(sim, loaded.dt_safety, origin);
-            if (!warning.empty()) std::cerr << warning << "\n";
+            if (!warning.empty()) info(mpi) << warning << "\n";
         }
     }
     std::int64_t n = scene_steps;
@@ -83,12 +93,18 @@ int run_command(const RunOptions& o) {
     if (o.skin > 0) sim.set_skin(o.skin);
     if (o.restart.empty()) sim.prepare();  // the pair list: only once the run is known to be sane
     const StabilityEstimate est = sim.stability();
-    std::cerr << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
+    info(mpi) << "[info] gouge " << prov.gouge_version << " git " << prov.git_hash << " scene "
               << prov.scene_hash << (prov.run_id.empty() ? "" : " run " + prov.run_id) << "\n"
               << "[info] " << sim.p.size() << " particles, " << sim.bonds.size() << " bonds, dt "
               << sim.dt << " (critical " << est.critical_dt << ", estimate " << est.estimate_dt
               << "), " << n << (settle ? " steps at most" : " steps") << " from t=" << sim.time()
-              << ", " << omp_get_max_threads() << " threads\n";
+              << ", " << omp_get_max_threads() << " threads" << (mpi.size() > 1 ? " per rank" : "")
+              << "\n";
+    if (mpi.size() > 1) {
+        sim = domain::spread(MPI_COMM_WORLD, sim);
+        const auto& part = dynamic_cast<const domain::SlabPartition&>(*sim.partition);
+        info(mpi) << "[info] spread over " << describe(part.subdomain().slabs) << "\n";
+    }
     RunRequest req;
     req.steps = n;
     req.out = o.out;
@@ -99,16 +115,33 @@ int run_command(const RunOptions& o) {
     req.label = o.out;
     req.settle = settle;
     const RunSummary s = execute_run(sim, scene, prov, req);
-    if (s.settled) std::cerr << "[info] settled at t=" << sim.time() << "\n";
-    std::cerr << "[info] done: " << s.steps << " steps in " << s.seconds << " s, "
+    if (s.settled) info(mpi) << "[info] settled at t=" << sim.time() << "\n";
+    info(mpi) << "[info] done: " << s.steps << " steps in " << s.seconds << " s, "
               << s.particle_steps_per_second << " particle-steps/s; wrote " << o.out << "\n";
     return 0;
 }
 
 }  // namespace
 
+// An error's line. Bad input and a stop are the same on every rank: rank 0 says it. A failure
+// agreed over the ranks (a blow-up, a failed write) may differ between them: rank 0 says its
+// own and every other rank's that differs. A failure of one rank alone: that rank says it.
+enum class Met { same_everywhere, by_all, alone };
+void say(const domain::MpiSession& mpi, const std::string& line, Met met) {
+    if (met == Met::by_all) {
+        const std::string all = mpi.lines_of_every_rank(line);
+        if (mpi.rank() == 0) std::cerr << all << "\n";
+    } else if (mpi.rank() == 0) {
+        std::cerr << line << "\n";
+    } else if (met == Met::alone) {
+        std::cerr << "[rank " << mpi.rank() << "] " << line << "\n";
+    }
+}
+
 int main(int argc, char** argv) {
-    CLI::App app{"dem: one run of the gouge DEM solver"};
+    domain::MpiSession mpi(argc, argv);
+    CLI::App app{"dem: one run of the gouge DEM solver; under mpirun, one run spread over the "
+                 "ranks (slabs along X)"};
     app.require_subcommand(1);
 
     auto* run = app.add_subcommand("run", "run a scene, or continue a checkpoint");
@@ -154,25 +187,27 @@ int main(int argc, char** argv) {
                 std::cerr << "dem run: --drive goes with --restart\n";
                 return 2;
             }
-            return run_command(o);
+            return run_command(o, mpi);
         }
-        describe_file(file, std::cout);
+        if (mpi.rank() == 0) describe_file(file, std::cout);
         return 0;
     } catch (const Interrupted& e) {
-        std::cerr << "error: " << e.what() << "; " << o.out
-                  << " not written (checkpoints written before it are whole)\n";
+        say(mpi,
+            std::string("error: ") + e.what() + "; " + o.out +
+                " not written (checkpoints written before it are whole)",
+            Met::same_everywhere);
         return stop_exit_code();
     } catch (const ConfigError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        say(mpi, std::string("error: ") + e.what(), Met::same_everywhere);
         return 2;
-    } catch (const NumericalError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+    } catch (const NumericalError& e) {  // agreed over the ranks (a blow-up, a failed rebuild)
+        say(mpi, std::string("error: ") + e.what(), Met::by_all);
         return 1;
-    } catch (const IoError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+    } catch (const IoError& e) {  // agreed over the ranks (a failed write)
+        say(mpi, std::string("error: ") + e.what(), Met::by_all);
         return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return 1;
+    } catch (const std::exception& e) {  // this rank's alone: the others may wait for it
+        say(mpi, std::string("error: ") + e.what(), Met::alone);
+        mpi.abort(1);
     }
 }

@@ -32,14 +32,25 @@ Vec3 BoundarySet::total_force(const Particles& p) const {
         for (Index i : members) f += p.f.col(i);
         return f;
     }
-    for (size_t k = 0; k < members.size(); ++k) {
-        const Index i = members[k];
-        for (int c = 0; c < 3; ++c) {
-            const double anchor = x0(c, static_cast<Index>(k)) + anchor_offset[c];
-            f[c] -= tether_force(tether, anchor, p.x(c, i));
-        }
-    }
+    for (size_t k = 0; k < members.size(); ++k) f += tether_pull(k, p);
     return f;
+}
+
+Vec3 BoundarySet::tether_pull(size_t k, const Particles& p) const {
+    // The anchor feels the spring's reaction: minus the force on the member (adding it negated
+    // is subtracting it, to the bit).
+    Vec3 pull;
+    for (int c = 0; c < 3; ++c) {
+        const double anchor = x0(c, static_cast<Index>(k)) + anchor_offset[c];
+        pull[c] = -tether_force(tether, anchor, p.x(c, members[k]));
+    }
+    return pull;
+}
+
+bool BoundarySet::has_servo() const {
+    for (const AxisMotion& m : axis)
+        if (m.servo) return true;
+    return false;
 }
 
 Vec3 BoundarySet::mean_position(const Particles& p) const {
@@ -95,10 +106,12 @@ void place(const BoundarySet& set, Particles& p, double t) {
 }
 
 void update_servos(BoundarySet& set, const Particles& p, double dt) {
-    bool any = false;
-    for (const AxisMotion& m : set.axis) any = any || m.servo.has_value();
-    if (!any || set.tethered()) return;
-    const Vec3 f = set.total_force(p);
+    if (!set.has_servo() || set.tethered()) return;
+    update_servos(set, set.total_force(p), dt);
+}
+
+void update_servos(BoundarySet& set, const Vec3& f, double dt) {
+    if (set.tethered()) return;
     for (int a = 0; a < 3; ++a) {
         if (!set.axis[a].servo) continue;
         Servo& s = *set.axis[a].servo;
@@ -108,16 +121,25 @@ void update_servos(BoundarySet& set, const Particles& p, double dt) {
     }
 }
 
+Vec3 member_displacement(const BoundarySet& set, const Particles& p) {
+    Vec3 moved = Vec3::Zero();
+    for (size_t k = 0; k < set.members.size(); ++k)
+        moved += p.x.col(set.members[k]) - set.x0.col(static_cast<Index>(k));
+    return moved;
+}
+
 void place_anchors(BoundarySet& set, const Particles& p, double t) {
-    const Index n = static_cast<Index>(set.members.size());
+    place_anchors(set, set.has_servo() ? member_displacement(set, p) : Vec3::Zero(),
+                  static_cast<Index>(set.members.size()), t);
+}
+
+void place_anchors(BoundarySet& set, const Vec3& displacement, Index n, double t) {
     for (int a = 0; a < 3; ++a) {
         AxisMotion& m = set.axis[a];
         if (!m.servo || n == 0) continue;
         // The springs pull the members with k (x0 + o - x) each: they carry push * load in
         // total when o is the members' mean displacement plus push * load / (n k).
-        double moved = 0.0;
-        for (Index k = 0; k < n; ++k)
-            moved += p.x(a, set.members[static_cast<size_t>(k)]) - set.x0(a, k);
+        const double moved = displacement[a];
         const double balanced =
             moved / static_cast<double>(n) +
             m.servo->push * m.servo->load / (static_cast<double>(n) * set.tether);
@@ -132,6 +154,10 @@ void place_anchors(BoundarySet& set, const Particles& p, double t) {
 
 void anchor(BoundarySet& set, const Particles& p, double t, std::vector<Tether>& out) {
     place_anchors(set, p, t);
+    append_tethers(set, out);
+}
+
+void append_tethers(const BoundarySet& set, std::vector<Tether>& out) {
     const Index n = static_cast<Index>(set.members.size());
     for (Index k = 0; k < n; ++k)
         out.push_back(Tether{set.members[static_cast<size_t>(k)], set.tether,

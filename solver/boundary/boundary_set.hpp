@@ -65,6 +65,9 @@ struct BoundarySet {
     // or, tethered, the springs' pull on the anchors at the last force evaluation.
     Vec3 total_force(const Particles& p) const;
     Vec3 mean_position(const Particles& p) const;
+    bool has_servo() const;
+    // Member k's share of total_force when tethered: the pull of its spring on the anchor.
+    Vec3 tether_pull(size_t k, const Particles& p) const;
 };
 
 // Per particle: 1 + the index of its set when that set leaves out its internal forces, else 0.
@@ -83,9 +86,18 @@ void rebase(BoundarySet& set, const Particles& p, double t);
 void place(const BoundarySet& set, Particles& p, double t);
 // Advances the servos of the set by one step from the current forces (not tethered).
 void update_servos(BoundarySet& set, const Particles& p, double dt);
+// The same from the set's total force, summed elsewhere (a run spread over ranks).
+void update_servos(BoundarySet& set, const Vec3& total_force, double dt);
 // Tethered: places the anchors for time t from the members' positions (balancing the load on
 // each servo axis: set.anchor_offset) and appends one Tether per member, in member order.
 void place_anchors(BoundarySet& set, const Particles& p, double t);
+// The sum over the members, in member order, of their displacement x - x0, from which
+// place_anchors balances the anchors; and place_anchors from that sum over n members, summed
+// elsewhere (a run spread over ranks).
+Vec3 member_displacement(const BoundarySet& set, const Particles& p);
+void place_anchors(BoundarySet& set, const Vec3& displacement, Index n, double t);
 void anchor(BoundarySet& set, const Particles& p, double t, std::vector<Tether>& out);
+// The second half of anchor: one Tether per member at its placed anchor, in member order.
+void append_tethers(const BoundarySet& set, std::vector<Tether>& out);
 
 }  // namespace gouge

@@ -61,8 +61,10 @@ Particles take_particles(const Particles& p, const std::vector<Index>& global) {
     return out;
 }
 
-Bonds take_bonds(const Bonds& whole, const std::vector<Index>& local_of, const Subdomain& sub,
-                 const Particles& p) {
+}  // namespace
+
+Bonds local_bonds(const Bonds& whole, const std::vector<Index>& local_of, const Subdomain& sub,
+                  const Particles& p) {
     Bonds out;
     out.law = whole.law;
     for (Index b = 0; b < whole.size(); ++b) {
@@ -84,8 +86,8 @@ Bonds take_bonds(const Bonds& whole, const std::vector<Index>& local_of, const S
     return out;
 }
 
-std::vector<BoundarySet> take_sets(const std::vector<BoundarySet>& whole,
-                                   const std::vector<Index>& local_of) {
+std::vector<BoundarySet> local_sets(const std::vector<BoundarySet>& whole,
+                                    const std::vector<Index>& local_of) {
     std::vector<BoundarySet> out = whole;
     for (size_t s = 0; s < whole.size(); ++s) {
         BoundarySet& set = out[s];
@@ -106,8 +108,8 @@ std::vector<BoundarySet> take_sets(const std::vector<BoundarySet>& whole,
 
 // The whole list's pairs between two particles the rank holds, in local indices: the history the
 // local list is built with.
-PairList take_history(const PairList& whole, const std::vector<Index>& global,
-                      const std::vector<Index>& local_of) {
+PairList local_history(const PairList& whole, const std::vector<Index>& global,
+                       const std::vector<Index>& local_of) {
     PairList out;
     const Index n = static_cast<Index>(global.size());
     out.builds = whole.builds;
@@ -124,8 +126,6 @@ PairList take_history(const PairList& whole, const std::vector<Index>& global,
     }
     return out;
 }
-
-}  // namespace
 
 double halo_of(const Simulation& whole) {
     const double rmax = whole.p.size() > 0 ? whole.p.radius.maxCoeff() : 0.0;
@@ -149,8 +149,8 @@ Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomai
     local.box = whole.box;
     local.ff = whole.ff;
     local.ff.tethers.clear();
-    local.bonds = take_bonds(whole.bonds, local_of, out, local.p);
-    local.sets = take_sets(whole.sets, local_of);
+    local.bonds = local_bonds(whole.bonds, local_of, out, local.p);
+    local.sets = local_sets(whole.sets, local_of);
     local.observe = whole.observe;
     local.series = whole.series;
     local.integrator = whole.integrator;
@@ -162,11 +162,12 @@ Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomai
     local.forces_current = whole.forces_current;
     local.fuse_steps = whole.fuse_steps;
     local.ghosts = out.ghost;
-    local.pairs = take_history(whole.pairs, out.global, local_of);
+    local.pairs = local_history(whole.pairs, out.global, local_of);
     Mat3X local_at_build(3, out.local_count());
     for (Index l = 0; l < out.local_count(); ++l)
         local_at_build.col(l) = at_build.col(out.global[static_cast<size_t>(l)]);
     local.prepare(&local_at_build);
+    local.pairs.builds = whole.pairs.builds;  // the same list, built again: the whole run's count
     return local;
 }
 

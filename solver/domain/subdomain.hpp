@@ -52,4 +52,19 @@ Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomai
 // The halo of a simulation: the pair list's cutoff, 2 r_max + skin.
 double halo_of(const Simulation& whole);
 
+// The pieces of a rank's Simulation taken from the whole run's, for the particles it holds
+// (`local_of`: per global index, its local index or -1):
+// the bonds with an owned end, in the whole run's bond order (NumericalError when such a bond's
+// other end is not held: it reaches past the halo);
+Bonds local_bonds(const Bonds& whole, const std::vector<Index>& local_of, const Subdomain& sub,
+                  const Particles& local);
+// the boundary sets with the members it holds (and their reference positions), their motion and
+// state as in `whole`;
+std::vector<BoundarySet> local_sets(const std::vector<BoundarySet>& whole,
+                                    const std::vector<Index>& local_of);
+// the contact history of `whole`'s pairs between two particles it holds, as a list in local
+// indices to build the local list with.
+PairList local_history(const PairList& whole, const std::vector<Index>& global,
+                       const std::vector<Index>& local_of);
+
 }  // namespace gouge::domain

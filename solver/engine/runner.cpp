@@ -41,9 +41,12 @@ SettleState judge_settle(const Simulation& sim, const SettleRule& rule, size_t g
 // accepted on its stress warn, any other fails.
 void report_unsettled(const Simulation& sim, const RunRequest& req, const SettleState& st) {
     const SettleRule& rule = *req.settle;
+    const bool speaks = !sim.partition || sim.partition->writes_files();  // one rank warns
     if (req.steps == 0) {
-        std::cerr << "[warn] " << req.label << ": zero steps, so not settled (t = " << sim.time()
-                  << "): the state as it was, the settle rule not judged\n";
+        if (speaks)
+            std::cerr << "[warn] " << req.label
+                      << ": zero steps, so not settled (t = " << sim.time()
+                      << "): the state as it was, the settle rule not judged\n";
         return;
     }
     std::ostringstream state;
@@ -56,9 +59,35 @@ void report_unsettled(const Simulation& sim, const RunRequest& req, const Settle
             << "): " << state.str();
         throw NumericalError(msg.str());
     }
+    if (!speaks) return;
     std::cerr << "[warn] " << req.label << ": not settled at the step cap (t = " << sim.time()
               << "), accepted on the stress alone (at_limit: accept_stress): " << state.str()
               << "\n";
+}
+
+// Writes the run file of the whole run. Spread over ranks: the whole state gathered from every
+// rank, written by one, and its success agreed, so that a failed write (a full disk) stops every
+// rank with the writer's error.
+void write_whole_run_file(const std::string& path, const Simulation& sim,
+                          const nlohmann::json& scene, const Provenance& prov) {
+    if (!sim.partition) {
+        write_run_file(path, sim, scene, prov);
+        return;
+    }
+    const Simulation whole = sim.partition->whole(sim);
+    std::exception_ptr failure;
+    if (sim.partition->writes_files()) {
+        try {
+            write_run_file(path, whole, scene, prov);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    }
+    StepVerdict mine;
+    mine.failed = failure != nullptr;
+    const bool failed = sim.partition->agree(mine).failed;
+    if (failure) std::rethrow_exception(failure);
+    if (failed) throw IoError(path + ": the rank writing it failed (its error names the cause)");
 }
 
 }  // namespace
@@ -81,11 +110,13 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     }
     stops.insert(last);
 
+    const Particles& all = sim.partition ? sim.partition->whole_particles() : sim.p;
+    const bool speaks = !sim.partition || sim.partition->writes_files();
     const bool tty = isatty(STDERR_FILENO) != 0;
     const auto start = clock::now();
     auto last_report = start;
     auto progress = [&](const Simulation& s) {
-        if (req.progress_seconds <= 0) return;
+        if (req.progress_seconds <= 0 || !speaks) return;
         const auto now = clock::now();
         if (std::chrono::duration<double>(now - last_report).count() < req.progress_seconds) return;
         last_report = now;
@@ -102,14 +133,14 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
                       "particle-steps/s "
                       "%.0f%% eta=%.0fs",
                       req.label.c_str(), static_cast<long long>(s.step), s.time(), mu, sigma, ke,
-                      rate, rate * s.p.size(), 100.0 * done / std::max<double>(1, req.steps), eta);
+                      rate, rate * all.size(), 100.0 * done / std::max<double>(1, req.steps), eta);
         std::cerr << line << (tty ? "\r" : "\n") << std::flush;
     };
 
     // Settling is judged on samples: the run goes on in chunks of sample_every steps.
     std::int64_t settled_since = -1;
     size_t gouge_count = 0;
-    for (const Group& g : sim.p.group) gouge_count += g.kind == Kind::gouge ? 1 : 0;
+    for (const Group& g : all.group) gouge_count += g.kind == Kind::gouge ? 1 : 0;
     auto settle_state = [&]() { return judge_settle(sim, *req.settle, gouge_count); };
     auto settled = [&]() {
         const SettleState st = settle_state();
@@ -132,17 +163,17 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
         }
         if (stop == last || summary.settled) break;
         const std::string path = checkpoint_path(req.checkpoint_prefix, stop);
-        write_run_file(path, sim, scene, prov);
+        write_whole_run_file(path, sim, scene, prov);
         summary.checkpoints.push_back(path);
         if (req.on_checkpoint) req.on_checkpoint(path, stop);
     }
-    if (tty && req.progress_seconds > 0) std::cerr << "\n";
+    if (tty && req.progress_seconds > 0 && speaks) std::cerr << "\n";
     summary.steps = sim.step - first;
     summary.seconds = std::chrono::duration<double>(clock::now() - start).count();
     summary.particle_steps_per_second =
-        static_cast<double>(summary.steps) * sim.p.size() / std::max(summary.seconds, 1e-9);
+        static_cast<double>(summary.steps) * all.size() / std::max(summary.seconds, 1e-9);
     if (req.settle && !summary.settled) report_unsettled(sim, req, settle_state());
-    if (!req.out.empty()) write_run_file(req.out, sim, scene, prov);
+    if (!req.out.empty()) write_whole_run_file(req.out, sim, scene, prov);
     return summary;
 }
 

@@ -81,8 +81,28 @@ void Simulation::prepare(const Mat3X* x_at_build) {
 
 void Simulation::anchor_tethers() {
     ff.tethers.clear();
-    for (BoundarySet& s : sets)
-        if (s.tethered()) anchor(s, p, time(), ff.tethers);
+    for (size_t k = 0; k < sets.size(); ++k) {
+        BoundarySet& s = sets[k];
+        if (!s.tethered()) continue;
+        if (!partition) {
+            anchor(s, p, time(), ff.tethers);
+            continue;
+        }
+        Index members = 0;
+        const Vec3 moved = partition->member_displacement(*this, static_cast<int>(k), members);
+        place_anchors(s, moved, members, time());
+        append_tethers(s, ff.tethers);
+    }
+}
+
+void Simulation::update_all_servos() {
+    if (!partition) {
+        for (BoundarySet& b : sets) update_servos(b, p, dt);
+        return;
+    }
+    for (size_t k = 0; k < sets.size(); ++k)
+        if (sets[k].has_servo() && !sets[k].tethered())
+            update_servos(sets[k], partition->set_force(*this, static_cast<int>(k)), dt);
 }
 
 bool Simulation::dense(double t) const {
@@ -94,7 +114,10 @@ bool Simulation::dense(double t) const {
 void Simulation::sample() {
     const auto& steps = series.columns[1];
     if (!steps.empty() && steps.back() == static_cast<double>(step)) return;  // already taken
-    series.append(sample_observables(time(), step, p, pairs, ws, sets, observe));
+    if (partition)
+        series.append(partition->sample(*this));
+    else
+        series.append(sample_observables(time(), step, p, pairs, ws, sets, observe));
 }
 
 void Simulation::sample_final_state() {
@@ -210,12 +233,39 @@ void Simulation::fused_euler_step(bool take_sample) {
         check.moving(p, pairs, lo, hi, bad, rebuild);
     }
     if (sample_failure) std::rethrow_exception(sample_failure);
-    for (BoundarySet& b : sets) update_servos(b, p, dt);
+    update_all_servos();
     ++step;
     for (const BoundarySet& b : sets) place(b, p, time());
     for (Index i : prescribed) check(p, pairs, i, bad, rebuild);
     if (bad >= 0) report_blow_up();
     if (rebuild) rebuild_pairs();
+}
+
+void Simulation::partitioned_euler_step(bool take_sample) {
+    // The unfused sequence of symplectic Euler (the same bits as the fused step), with the
+    // ghosts given their owners' state before the check, so that the check, the blow-up test
+    // and the rebuild see on every rank what the whole run sees.
+    anchor_tethers();
+    compute_forces(p, ff, bonds, pairs, dt, ws);
+    if (take_sample) sample();
+    update_all_servos();
+    integrate_after_force(integrator, p, dt);
+    ++step;
+    for (const BoundarySet& b : sets) place(b, p, time());
+    partition->exchange(*this);
+    const StepCheck check(speed_limit, pairs.skin);
+    Index bad = -1;
+    bool rebuild = false;
+    const Index n = p.size();
+#pragma omp parallel for schedule(static) reduction(max : bad) reduction(|| : rebuild)
+    for (Index i = 0; i < n; ++i) check(p, pairs, i, bad, rebuild);
+    const StepVerdict verdict = partition->agree({bad >= 0, rebuild, stop_requested()});
+    stop_agreed = verdict.stop;
+    if (bad >= 0) report_blow_up();
+    if (verdict.failed)
+        throw NumericalError("blow-up at step " + std::to_string(step) +
+                             " on another rank of this run (its rank names the particle)");
+    if (verdict.rebuild) partition->rebuild(*this);
 }
 
 void Simulation::report_blow_up() const {
@@ -268,13 +318,21 @@ void Simulation::advance(std::int64_t steps,
     prescribed.clear();
     for (Index i = 0; i < p.size(); ++i)
         if (p.inv_mass[i] == 0.0) prescribed.push_back(i);
-    speed_limit = 0.05 * (p.size() > 0 ? p.radius.minCoeff() : 1.0) / dt;
+    const double smallest =
+        partition ? partition->smallest_radius() : (p.size() > 0 ? p.radius.minCoeff() : 1.0);
+    speed_limit = 0.05 * smallest / dt;
+    if (partition && integrator != Integrator::symplectic_euler)
+        throw ConfigError("a run spread over ranks integrates with symplectic_euler only, not " +
+                          integrator_name(integrator));
     for (std::int64_t s = 0; s < steps; ++s) {
-        if (stop_requested())  // between two steps: the state is whole
+        // Between two steps: the state is whole. Over ranks, every rank stops at the same step.
+        if (partition ? stop_agreed : stop_requested())
             throw Interrupted("stopped by " + stop_signal_name() + " at step " +
                               std::to_string(step) + " (t = " + std::to_string(time()) + ")");
         const bool take_sample = step % sample_every == 0 || dense(time());
-        if (integrator == Integrator::symplectic_euler && fuse_steps) {
+        if (partition) {
+            partitioned_euler_step(take_sample);
+        } else if (integrator == Integrator::symplectic_euler && fuse_steps) {
             fused_euler_step(take_sample);
         } else if (integrator == Integrator::velocity_verlet) {
             integrate_before_force(integrator, p, dt);
@@ -283,14 +341,14 @@ void Simulation::advance(std::int64_t steps,
             check_and_maybe_rebuild();
             anchor_tethers();
             compute_forces(p, ff, bonds, pairs, dt, ws);
-            for (BoundarySet& b : sets) update_servos(b, p, dt);
+            update_all_servos();
             integrate_after_force(integrator, p, dt);
             if (step % sample_every == 0 || dense(time())) sample();
         } else {
             anchor_tethers();
             compute_forces(p, ff, bonds, pairs, dt, ws);
             if (take_sample) sample();
-            for (BoundarySet& b : sets) update_servos(b, p, dt);
+            update_all_servos();
             integrate_after_force(integrator, p, dt);
             ++step;
             for (const BoundarySet& b : sets) place(b, p, time());

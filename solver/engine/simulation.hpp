@@ -7,6 +7,7 @@
 #include "contact/force_field.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "engine/partition.hpp"
 #include "integrate/integrator.hpp"
 #include "neighbor/pair_list.hpp"
 #include "observe/observables.hpp"
@@ -15,6 +16,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +68,8 @@ public:
     // A rank's part of a run spread over ranks (solver/domain/subdomain.hpp): per particle, 1 for
     // a ghost, whose pairs with other ghosts the list leaves out. Empty for a whole run.
     std::vector<std::uint8_t> ghosts;
+    // The rank's hooks into the step loop (engine/partition.hpp); null for a whole run.
+    std::shared_ptr<Partition> partition;
 
     double time() const { return static_cast<double>(step) * dt; }
 
@@ -91,11 +95,17 @@ private:
     // Places the anchors of the tethered sets for the current positions and time, into
     // ff.tethers: before every force evaluation.
     void anchor_tethers();
+    // Advances every set's servo from its total force (summed over ranks when partitioned).
+    void update_all_servos();
     void sample();
     void sample_final_state();
     bool dense(double t) const;
     void check_and_maybe_rebuild();
     void fused_euler_step(bool take_sample);
+    // One symplectic Euler step of a rank's part of a run spread over ranks: the unfused
+    // sequence, with the ghosts exchanged after the drift and the verdicts agreed.
+    void partitioned_euler_step(bool take_sample);
+    bool stop_agreed = false;  // the last verdict's stop (a run spread over ranks)
     [[noreturn]] void report_blow_up() const;
     // Set by advance() for its steps:
     std::vector<Index> prescribed;  // particles with inv_mass = 0, placed by their boundary set

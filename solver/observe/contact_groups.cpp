@@ -24,6 +24,30 @@ ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws) {
     return c;
 }
 
+ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws,
+                             const std::vector<std::uint8_t>& ghost) {
+    ContactCounts c;
+    const Index np = pairs.pair_count();
+    if (static_cast<Index>(ws.pair_state.size()) != np ||
+        static_cast<Index>(pairs.material.size()) != np)
+        return c;
+    for (Index k = 0; k < np; ++k) {
+        if (ghost[static_cast<size_t>(pairs.owner[static_cast<size_t>(k)])] != 0) continue;
+        const std::uint8_t row = pairs.material[static_cast<size_t>(k)];
+        const PairState state = ws.pair_state[static_cast<size_t>(k)];
+        c.touching[row] += state != PairState::apart;
+        c.slipping[row] += state == PairState::slipping;
+    }
+    return c;
+}
+
+void add(ContactCounts& to, const ContactCounts& from) {
+    for (size_t r = 0; r < to.touching.size(); ++r) {
+        to.touching[r] += from.touching[r];
+        to.slipping[r] += from.slipping[r];
+    }
+}
+
 std::int64_t ContactCounts::contacts() const {
     std::int64_t n = 0;
     for (std::int64_t t : touching) n += t;

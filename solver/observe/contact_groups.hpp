@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <string_view>
+#include <vector>
 
 namespace gouge {
 
@@ -41,5 +42,12 @@ struct ContactCounts {
     ContactGroupCounts groups() const;  // per interaction group
 };
 ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws);
+// The same over the pairs whose owner (their lower index) is not a ghost (`ghost` per particle,
+// solver/domain/subdomain.hpp): on each rank of a run spread over ranks, so that every pair is
+// counted on one rank.
+ContactCounts count_contacts(const PairList& pairs, const ForceWorkspace& ws,
+                             const std::vector<std::uint8_t>& ghost);
+// Adds another's counts (exact).
+void add(ContactCounts& to, const ContactCounts& from);
 
 }  // namespace gouge

@@ -141,6 +141,13 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
                                        const PairList& pairs, const ForceWorkspace& ws,
                                        const std::vector<BoundarySet>& sets,
                                        const ObservableConfig& cfg) {
+    return sample_observables(t, step, p, count_contacts(pairs, ws), sets, cfg);
+}
+
+std::vector<double> sample_observables(double t, std::int64_t step, const Particles& p,
+                                       const ContactCounts& counts,
+                                       const std::vector<BoundarySet>& sets,
+                                       const ObservableConfig& cfg) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     double tau = nan, sigma = nan, mu = nan, thickness = nan, drive_x = nan, drive_y = nan;
     double tau_substrate = nan, sigma_substrate = nan;
@@ -164,8 +171,7 @@ std::vector<double> sample_observables(double t, std::int64_t step, const Partic
     }
     // Touching pairs, and among those with a gouge particle the slipping and the sticking ones
     // (an unknown state counts as sticking), in all and per interaction group: integer counts per
-    // pair of kinds, exact in any order, from one branch-free pass over the pairs.
-    const ContactCounts counts = count_contacts(pairs, ws);
+    // pair of kinds, exact in any order (count_contacts: one branch-free pass over the pairs).
     const SlipStickCount gouge = counts.with_gouge();
     const std::int64_t slipping = gouge.slipping, sticking = gouge.sticking;
     const std::int64_t contacts = counts.contacts();

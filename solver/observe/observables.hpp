@@ -27,6 +27,7 @@
 #include "contact/force_field.hpp"
 #include "core/particles.hpp"
 #include "neighbor/pair_list.hpp"
+#include "observe/contact_groups.hpp"
 
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ std::vector<std::string> observable_names();
 // One sample row (same order as observable_names()).
 std::vector<double> sample_observables(double t, std::int64_t step, const Particles& p,
                                        const PairList& pairs, const ForceWorkspace& ws,
+                                       const std::vector<BoundarySet>& sets,
+                                       const ObservableConfig& cfg);
+// The same with the contacts counted elsewhere (a run spread over ranks adds each rank's counts).
+std::vector<double> sample_observables(double t, std::int64_t step, const Particles& p,
+                                       const ContactCounts& counts,
                                        const std::vector<BoundarySet>& sets,
                                        const ObservableConfig& cfg);
 
