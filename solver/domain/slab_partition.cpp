@@ -324,65 +324,80 @@ std::vector<double> SlabPartition::sample(const Simulation& sim) {
     return sample_observables(sim.time(), sim.step, whole_, all, sets, sim.observe);
 }
 
-void SlabPartition::rebuild(Simulation& sim) {
-    const Particles& p = sim.p;
-    const std::vector<Neighbour>& nbs = sub_.neighbours;
-    const size_t nn = nbs.size();
-    const Index n = sub_.local_count();
+namespace {
 
-    // Exchange: the owned particles that left the slab go to the rank that owns them now, with
-    // the history of every pair they are in.
-    std::string problem;  // agreed by every rank before anything is sent
-    std::vector<int> goes(static_cast<size_t>(n), -2);  // -2 ghost, -1 stays, k: to nbs[k]
-    std::vector<std::vector<Carried>> leaving(nn);
-    std::vector<Carried> owned;
-    for (Index l = 0; l < n; ++l) {
-        if (!sub_.owns(l)) continue;
-        const Carried c = carry(p, l, sub_.global[static_cast<size_t>(l)]);
-        const int to = sub_.slabs.owner(c.x());
-        if (to == sub_.rank) {
-            goes[static_cast<size_t>(l)] = -1;
-            owned.push_back(c);
-            continue;
-        }
-        const int k = slot_of(nbs, to);
-        if (k < 0) {
+// Which owned particles leave for a neighbour (goes: -2 ghost, -1 stays, k: to neighbours[k]),
+// with their state; the ones that stay in `owned`. A particle past the neighbours is a problem.
+std::string sort_out_leavers(const Simulation& sim, const Subdomain& sub, std::vector<int>& goes,
+                             std::vector<std::vector<Carried>>& leaving,
+                             std::vector<Carried>& owned) {
+    std::string problem;
+    goes.assign(static_cast<size_t>(sub.local_count()), -2);
+    leaving.assign(sub.neighbours.size(), {});
+    for (Index l = 0; l < sub.local_count(); ++l) {
+        if (!sub.owns(l)) continue;
+        const Carried c = carry(sim.p, l, sub.global[static_cast<size_t>(l)]);
+        const int to = sub.slabs.owner(c.x());
+        const int k = to == sub.rank ? -1 : slot_of(sub.neighbours, to);
+        if (to != sub.rank && k < 0) {
             if (problem.empty()) {
                 std::ostringstream msg;
-                msg << "particle id " << p.id[static_cast<size_t>(l)]
-                    << " crossed more than one slab (" << sub_.slabs.width
+                msg << "particle id " << sim.p.id[static_cast<size_t>(l)]
+                    << " crossed more than one slab (" << sub.slabs.width
                     << " L0) between two pair-list builds: the layer has blown up";
                 problem = msg.str();
             }
             continue;
         }
         goes[static_cast<size_t>(l)] = k;
-        leaving[static_cast<size_t>(k)].push_back(c);
-        ++migrations_;
+        (k < 0 ? owned : leaving[static_cast<size_t>(k)]).push_back(c);
     }
-    fail_together(problem);
-    std::vector<std::vector<PairRecord>> histories(nn), kept_history(1);
-    for (Index k = 0; k < sim.pairs.pair_count(); ++k) {
-        const Index i = sim.pairs.owner[static_cast<size_t>(k)];
-        const Index j = sim.pairs.partner[static_cast<size_t>(k)];
+    return problem;
+}
+
+// Every pair's history, keyed by global indices, in `known`; the pairs of a leaving particle also
+// in the list of the neighbour it leaves for.
+void sort_out_histories(const PairList& pairs, const Subdomain& sub, const std::vector<int>& goes,
+                        std::vector<PairRecord>& known,
+                        std::vector<std::vector<PairRecord>>& leaving) {
+    known.clear();
+    leaving.assign(sub.neighbours.size(), {});
+    for (Index k = 0; k < pairs.pair_count(); ++k) {
+        const Index i = pairs.owner[static_cast<size_t>(k)];
+        const Index j = pairs.partner[static_cast<size_t>(k)];
         PairRecord r;
-        r.i = sub_.global[static_cast<size_t>(i)];
-        r.j = sub_.global[static_cast<size_t>(j)];
-        const ShearHistory& h = sim.pairs.history[static_cast<size_t>(k)];
+        r.i = sub.global[static_cast<size_t>(i)];
+        r.j = sub.global[static_cast<size_t>(j)];
+        const ShearHistory& h = pairs.history[static_cast<size_t>(k)];
         for (int d = 0; d < 3; ++d) r.spring[d] = h.spring[d];
         r.sliding = h.sliding ? 1 : 0;
-        kept_history[0].push_back(r);
+        known.push_back(r);
         const int gi = goes[static_cast<size_t>(i)], gj = goes[static_cast<size_t>(j)];
-        if (gi >= 0) histories[static_cast<size_t>(gi)].push_back(r);
-        if (gj >= 0 && gj != gi) histories[static_cast<size_t>(gj)].push_back(r);
+        if (gi >= 0) leaving[static_cast<size_t>(gi)].push_back(r);
+        if (gj >= 0 && gj != gi) leaving[static_cast<size_t>(gj)].push_back(r);
     }
+}
+
+}  // namespace
+
+void SlabPartition::rebuild(Simulation& sim) {
+    const std::vector<Neighbour>& nbs = sub_.neighbours;
+    // Exchange: the owned particles that left the slab go to the rank that owns them now, with
+    // the history of every pair they are in.
+    std::vector<int> goes;
+    std::vector<std::vector<Carried>> leaving;
+    std::vector<Carried> owned;
+    fail_together(sort_out_leavers(sim, sub_, goes, leaving, owned));
+    for (const auto& list : leaving) migrations_ += static_cast<std::int64_t>(list.size());
+    std::vector<std::vector<PairRecord>> histories, known(1);
+    sort_out_histories(sim.pairs, sub_, goes, known[0], histories);
     const auto arrived = swap(comm_, nbs, leaving, tag_migrants);
     const auto arrived_history = swap(comm_, nbs, histories, tag_histories);
     for (const auto& list : arrived) owned.insert(owned.end(), list.begin(), list.end());
     std::sort(owned.begin(), owned.end(), by_global);
 
     // Borders: each rank sends its neighbours the particles it owns within their halo.
-    std::vector<std::vector<Carried>> border(nn);
+    std::vector<std::vector<Carried>> border(nbs.size());
     for (const Carried& c : owned)
         for (int g : sub_.slabs.ghost_ranks(c.x()))
             if (g >= 0) border[static_cast<size_t>(slot_of(nbs, g))].push_back(c);
@@ -396,9 +411,9 @@ void SlabPartition::rebuild(Simulation& sim) {
         for (int a = 0; a < 3; ++a) sets[s].axis[a] = sim.sets[s].axis[a];
         sets[s].anchor_offset = sim.sets[s].anchor_offset;
     }
-    const std::int64_t builds = sim.pairs.builds;
-    sim.pairs = new_history(kept_history, arrived_history, local_of, sub_.local_count(), builds);
+    sim.pairs = new_history(known, arrived_history, local_of, sub_.local_count(), sim.pairs.builds);
     sim.p = new_particles(whole_, order);
+    std::string problem;
     try {
         sim.bonds = local_bonds(bonds_, local_of, sub_, sim.p);
     } catch (const NumericalError& e) {

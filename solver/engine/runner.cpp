@@ -90,15 +90,9 @@ void write_whole_run_file(const std::string& path, const Simulation& sim,
     if (failed) throw IoError(path + ": the rank writing it failed (its error names the cause)");
 }
 
-}  // namespace
-
-RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Provenance& prov,
-                       const RunRequest& req) {
-    using clock = std::chrono::steady_clock;
-    RunSummary summary;
+// The steps at which to write a checkpoint, in order, and the last step.
+std::set<std::int64_t> checkpoint_steps(const Simulation& sim, const RunRequest& req) {
     const std::int64_t first = sim.step, last = sim.step + req.steps;
-
-    // Steps at which to write a checkpoint, in order.
     std::set<std::int64_t> stops;
     for (double t : req.checkpoint_at) {
         const auto s = static_cast<std::int64_t>(std::llround(t / sim.dt));
@@ -109,6 +103,17 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
         for (std::int64_t s = (first / every + 1) * every; s <= last; s += every) stops.insert(s);
     }
     stops.insert(last);
+    return stops;
+}
+
+}  // namespace
+
+RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Provenance& prov,
+                       const RunRequest& req) {
+    using clock = std::chrono::steady_clock;
+    RunSummary summary;
+    const std::int64_t first = sim.step, last = sim.step + req.steps;
+    const std::set<std::int64_t> stops = checkpoint_steps(sim, req);
 
     const Particles& all = sim.partition ? sim.partition->whole_particles() : sim.p;
     const bool speaks = !sim.partition || sim.partition->writes_files();
