@@ -130,6 +130,58 @@ class NoMapForAnOrdinaryStudy(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+class ThePagesDataFromSeveralStudies(unittest.TestCase):
+    """reports/regime_map_docs.py: the three-packing rule, and the page's files from regime_map
+    CSV files (the form a grid's earlier part is kept in)."""
+
+    def test_the_class_of_three_packings_is_the_majoritys(self):
+        from reports.regime_map_docs import three_packings
+        self.assertEqual(three_packings(["stick-slip"] * 3), ("stick-slip", False))
+        self.assertEqual(three_packings(["stick-slip", "transitional", "stick-slip"]),
+                         ("stick-slip", True))
+        self.assertEqual(three_packings(["transitional", "stick-slip", "transitional"]),
+                         ("transitional", True))
+        self.assertEqual(three_packings(["stick-slip", "steady sliding", "transitional"]),
+                         ("transitional", True))
+
+    def test_the_page_files_hold_every_source_and_the_repeats_table(self):
+        from reports import regime_map
+        from reports.regime_map_docs import main as page
+        tmp = tempfile.mkdtemp(prefix="gouge_regime_docs_")
+        try:
+            def cells_csv(name, cells):
+                rows = [{"pressure_mpa": p, "velocity": v, "drive_distance": 0.25, "slips": 3,
+                         "k_jump": 150.0, "class": c, "borderline": b, "borderline_rules":
+                         "k_jump" if b else ""} for p, v, c, b in cells]
+                text = regime_map.table_csv(rows)
+                path = os.path.join(tmp, name)
+                with open(path, "w") as f:
+                    f.write(text)
+                return path
+            grid = cells_csv("grid.csv", CELLS)
+            seed2 = cells_csv("seed2.csv", [(40.0, 0.004, "transitional", 0)])
+            seed3 = cells_csv("seed3.csv", [(40.0, 0.004, "transitional", 0)])
+            paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 0)])
+            out = os.path.join(tmp, "out")
+            page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
+                  "3=" + seed3, "--paper-size", paper])
+            with open(os.path.join(out, "regime_map.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(len(rows), len(CELLS) + 3)
+            self.assertEqual(sorted({r["source"] for r in rows}),
+                             ["paper size", "reduced, seed 1", "reduced, seed 2",
+                              "reduced, seed 3"])
+            with open(os.path.join(out, "three_packings.csv")) as f:
+                table = list(csv.DictReader(f))
+            self.assertEqual(len(table), 1)
+            self.assertEqual((table[0]["seed_1"], table[0]["class"], table[0]["still_borderline"]),
+                             ("stick-slip", "transitional", "1"))
+            for name in ("regime_map.png", "regime_map_paper_size.png"):
+                self.assertTrue(os.path.getsize(os.path.join(out, name)) > 1000, name)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 def main():
     suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
     result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
