@@ -7,11 +7,13 @@ borderline cells with other packings, and the paper-size cells that decide.
         --repeat 2=runs/seed2_high --repeat 3=runs/seed3_high ... \\
         --paper-size runs/regime_map_paper_fast
 
-Writes into --out: regime_map.csv (every cell of every source, a `source` column naming it),
-three_packings.csv (each repeated cell: its class per packing and the class read from the three
-by the rule of docs/regime-map/README.md), regime_map.png/.svg (the reduced grid, repeated cells
-in their three-packing class) and regime_map_paper_size.png/.svg; prints the Markdown tables of
-the page. The classes are the C++ measure's (`campaign query DIR regimes`); nothing is
+Writes into --out: regime_map.csv (the reduced grid's cells, seed 1, as `campaign report`
+writes them: what reports/paper_causes.py reads), repeats.csv (the repeats' cells, a `source`
+column naming the packing), three_packings.csv (each repeated cell: its class per packing and
+the class read from the three by the rule of docs/regime-map/README.md),
+regime_map_paper_size.csv, regime_map.png/.svg (the reduced grid, repeated cells in their
+three-packing class) and regime_map_paper_size.png/.svg; prints the Markdown tables of the
+page. The classes are the C++ measure's (`campaign query DIR regimes`); nothing is
 reclassified here.
 """
 import argparse
@@ -114,18 +116,16 @@ def main(argv=None):
     grid = {}
     for src in a.grid:
         for c in cells_of(src, a.campaign):
-            c["source"] = "reduced, seed 1"
             grid[key(c)] = c
     repeats = collections.defaultdict(dict)
     for spec in a.repeat:
         seed, _, folder = spec.partition("=")
         for c in cells_of(folder, a.campaign):
-            c["source"] = "reduced, seed %s" % seed
+            c["source"] = "seed %s" % seed
             repeats[key(c)][seed] = c
     paper = []
     for src in a.paper_size:
         for c in cells_of(src, a.campaign):
-            c["source"] = "paper size"
             paper.append(c)
 
     combined, table = [], []
@@ -143,8 +143,13 @@ def main(argv=None):
         combined.append(m)
 
     os.makedirs(a.out, exist_ok=True)
-    every = list(grid.values()) + [c for r in repeats.values() for c in r.values()] + paper
-    write_csv(os.path.join(a.out, "regime_map.csv"), every, regime_map.CSV_COLUMNS)
+    for cells, name in ((list(grid.values()), "regime_map.csv"),
+                        (paper, "regime_map_paper_size.csv")):
+        if cells:
+            with open(os.path.join(a.out, name), "w") as f:
+                f.write(regime_map.table_csv(cells))
+    write_csv(os.path.join(a.out, "repeats.csv"),
+              [c for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
     seeds = sorted({s for r in repeats.values() for s in r})
     write_csv(os.path.join(a.out, "three_packings.csv"), table,
               ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +

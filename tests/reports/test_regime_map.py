@@ -165,12 +165,16 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             out = os.path.join(tmp, "out")
             page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
                   "3=" + seed3, "--paper-size", paper])
-            with open(os.path.join(out, "regime_map.csv")) as f:
-                rows = list(csv.DictReader(f))
-            self.assertEqual(len(rows), len(CELLS) + 3)
-            self.assertEqual(sorted({r["source"] for r in rows}),
-                             ["paper size", "reduced, seed 1", "reduced, seed 2",
-                              "reduced, seed 3"])
+            def rows(name):
+                with open(os.path.join(out, name)) as f:
+                    return list(csv.DictReader(f))
+            grid_rows = rows("regime_map.csv")  # as `campaign report` writes it
+            self.assertEqual(len([r for r in grid_rows if r["source"] == "this study"]),
+                             len(CELLS))
+            self.assertEqual(len([r for r in grid_rows if r["source"] == "paper"]), 2)
+            self.assertEqual(sorted(r["source"] for r in rows("repeats.csv")),
+                             ["seed 2", "seed 3"])
+            self.assertEqual(len(rows("regime_map_paper_size.csv")), 1 + 2)
             with open(os.path.join(out, "three_packings.csv")) as f:
                 table = list(csv.DictReader(f))
             self.assertEqual(len(table), 1)
