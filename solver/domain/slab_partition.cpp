@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -199,7 +200,8 @@ double SlabPartition::smallest_radius() const {
     return whole_.size() > 0 ? whole_.radius.minCoeff() : 1.0;
 }
 
-Vec3 SlabPartition::set_force(const Simulation& sim, int s) {
+Vec3 SlabPartition::member_sum(const Simulation& sim, int s,
+                               const std::function<Vec3(size_t k, Index l)>& term) {
     const BoundarySet& set = sim.sets[static_cast<size_t>(s)];
     std::vector<std::int64_t> keys;
     std::vector<Vec3> terms;
@@ -207,23 +209,24 @@ Vec3 SlabPartition::set_force(const Simulation& sim, int s) {
         const Index l = set.members[k];
         if (!sub_.owns(l)) continue;
         keys.push_back(sub_.global[static_cast<size_t>(l)]);
-        terms.push_back(set.tethered() ? set.tether_pull(k, sim.p) : Vec3(sim.p.f.col(l)));
+        terms.push_back(term(k, l));
     }
     return sum_in_order(comm_, keys, terms);
 }
 
+Vec3 SlabPartition::set_force(const Simulation& sim, int s) {
+    const BoundarySet& set = sim.sets[static_cast<size_t>(s)];
+    return member_sum(sim, s, [&](size_t k, Index l) {
+        return set.tethered() ? set.tether_pull(k, sim.p) : Vec3(sim.p.f.col(l));
+    });
+}
+
 Vec3 SlabPartition::member_displacement(const Simulation& sim, int s, Index& members) {
     const BoundarySet& set = sim.sets[static_cast<size_t>(s)];
-    std::vector<std::int64_t> keys;
-    std::vector<Vec3> terms;
-    for (size_t k = 0; k < set.members.size(); ++k) {
-        const Index l = set.members[k];
-        if (!sub_.owns(l)) continue;
-        keys.push_back(sub_.global[static_cast<size_t>(l)]);
-        terms.push_back(sim.p.x.col(l) - set.x0.col(static_cast<Index>(k)));
-    }
     members = static_cast<Index>(sets_[static_cast<size_t>(s)].members.size());
-    return sum_in_order(comm_, keys, terms);
+    return member_sum(sim, s, [&](size_t k, Index l) {
+        return Vec3(sim.p.x.col(l) - set.x0.col(static_cast<Index>(k)));
+    });
 }
 
 void SlabPartition::gather_state(const Simulation& sim, Particles& whole,

@@ -18,6 +18,7 @@
 
 #include <mpi.h>
 
+#include <functional>
 #include <string>
 
 namespace gouge::domain {
@@ -50,6 +51,10 @@ private:
     // Throws on every rank when any rank has a problem (its own message where it has one), so
     // that no rank waits for a message that a failed rank will not send.
     void fail_together(const std::string& problem);
+    // The sum over set s's members, in the whole run's order, of term(k, l) for its member k at
+    // local index l, from the members each rank owns (collective).
+    Vec3 member_sum(const Simulation& sim, int s,
+                    const std::function<Vec3(size_t k, Index l)>& term);
 
     MPI_Comm comm_;
     Subdomain sub_;

@@ -241,10 +241,7 @@ void Simulation::fused_euler_step(bool take_sample) {
     if (rebuild) rebuild_pairs();
 }
 
-void Simulation::partitioned_euler_step(bool take_sample) {
-    // The unfused sequence of symplectic Euler (the same bits as the fused step), with the
-    // ghosts given their owners' state before the check, so that the check, the blow-up test
-    // and the rebuild see on every rank what the whole run sees.
+void Simulation::unfused_euler_step(bool take_sample) {
     anchor_tethers();
     compute_forces(p, ff, bonds, pairs, dt, ws);
     if (take_sample) sample();
@@ -252,6 +249,13 @@ void Simulation::partitioned_euler_step(bool take_sample) {
     integrate_after_force(integrator, p, dt);
     ++step;
     for (const BoundarySet& b : sets) place(b, p, time());
+}
+
+void Simulation::partitioned_euler_step(bool take_sample) {
+    // The unfused sequence of symplectic Euler (the same bits as the fused step), with the
+    // ghosts given their owners' state before the check, so that the check, the blow-up test
+    // and the rebuild see on every rank what the whole run sees.
+    unfused_euler_step(take_sample);
     partition->exchange(*this);
     const StepCheck check(speed_limit, pairs.skin);
     Index bad = -1;
@@ -345,13 +349,7 @@ void Simulation::advance(std::int64_t steps,
             integrate_after_force(integrator, p, dt);
             if (step % sample_every == 0 || dense(time())) sample();
         } else {
-            anchor_tethers();
-            compute_forces(p, ff, bonds, pairs, dt, ws);
-            if (take_sample) sample();
-            update_all_servos();
-            integrate_after_force(integrator, p, dt);
-            ++step;
-            for (const BoundarySet& b : sets) place(b, p, time());
+            unfused_euler_step(take_sample);
             check_and_maybe_rebuild();
         }
         if (progress && step % 1000 == 0) progress(*this);

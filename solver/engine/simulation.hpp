@@ -102,6 +102,9 @@ private:
     bool dense(double t) const;
     void check_and_maybe_rebuild();
     void fused_euler_step(bool take_sample);
+    // Symplectic Euler's stages one after the other, up to the placing of the sets (the check
+    // and the rebuild follow): the same bits as the fused step, slower.
+    void unfused_euler_step(bool take_sample);
     // One symplectic Euler step of a rank's part of a run spread over ranks: the unfused
     // sequence, with the ghosts exchanged after the drift and the verdicts agreed.
     void partitioned_euler_step(bool take_sample);
