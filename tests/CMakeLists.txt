@@ -61,7 +61,10 @@ target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_mpi PRIVATE gouge_solver GTest::gtest gouge_warnings)
 target_compile_definitions(test_mpi PRIVATE GOUGE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 target_compile_definitions(test_mpi PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# Ranks x OpenMP threads per rank; threads that wait passively, as ranks share the cores.
+# Ranks x OpenMP threads per rank; threads that wait passively, as ranks share the cores. Under
+# the sanitizers LeakSanitizer is off for these: Open MPI's plugins keep allocations until exit
+# from libraries it has unloaded by then, which no suppression can name (memory errors and
+# undefined behaviour are still caught).
 foreach(layout 1x1 2x1 3x1 2x2)
     string(REPLACE "x" ";" parts ${layout})
     list(GET parts 0 ranks)
@@ -76,7 +79,7 @@ foreach(layout 1x1 2x1 3x1 2x2)
                  "echo 'mpirun not found: install the Debian package openmpi-bin' >&2; exit 1")
     endif()
     set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT 600
-                         ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive")
+                         ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endforeach()
 
 # The report scripts (Python, Debian's matplotlib/h5py/numpy) against a synthetic campaign.

@@ -21,9 +21,11 @@ namespace {
 
 const std::string dem = std::string(GOUGE_BINARY_DIR) + "/bin/dem";
 
+// Under the sanitizers LeakSanitizer is off for the ranks: Open MPI's plugins keep allocations
+// until exit from libraries it has unloaded by then (tests/CMakeLists.txt, the mpi tier).
 std::string mpirun(int ranks) {
-    return "OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive mpirun --allow-run-as-root --oversubscribe "
-           "-np " +
+    return "OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "
+           "mpirun --allow-run-as-root --oversubscribe -np " +
            std::to_string(ranks) + " ";
 }
 
