@@ -34,8 +34,9 @@ def table_csv(cells):
     return buf.getvalue()
 
 
-def draw(cells, plt):
-    """The figure of the map (matplotlib's pyplot given), and its caption."""
+def draw(cells, plt, ring_label="borderline (%d): repeat with 3 packings"):
+    """The figure of the map (matplotlib's pyplot given), and its caption. `ring_label` names
+    the ringed cells (with their count)."""
     fig, ax = plt.subplots(figsize=(8.0, 4.8))
     for cls, (marker, colour) in CLASSES.items():
         sel = [g for g in cells if g["class"] == cls]
@@ -45,7 +46,7 @@ def draw(cells, plt):
     if ring:
         ax.scatter([g["velocity"] for g in ring], [g["pressure_mpa"] for g in ring], s=260,
                    facecolors="none", edgecolors="black", linewidths=1.2, zorder=4,
-                   label="borderline (%d): repeat with 3 packings" % len(ring))
+                   label=ring_label % len(ring))
     for p, v, cls in PAPER_POINTS:
         marker, colour = CLASSES[cls]
         ax.scatter([v * 1.18], [p], s=140, marker="*", color=colour, edgecolors="black",

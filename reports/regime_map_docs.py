@@ -37,10 +37,11 @@ def parse_rows(text):
     for r in csv.DictReader(io.StringIO(text)):
         if r.get("source", "this study") not in ("this study", ""):
             continue  # the paper's points, redrawn by regime_map.draw
+        flag = r.get("borderline", "")
         for k in NUMERIC:
             v = r.get(k, "")
-            r[k] = float(v) if v not in ("", None) else float("nan")
-        r["borderline"] = bool(r["borderline"] == r["borderline"] and r["borderline"])
+            r[k] = float(v) if v not in ("", None) and k != "borderline" else float("nan")
+        r["borderline"] = flag in ("1", "1.0", "True", "true")
         rows.append(r)
     return rows
 
@@ -55,6 +56,15 @@ def cells_of(source, campaign):
     if out.returncode != 0:
         sys.exit("regime_map_docs: %s: %s" % (source, out.stderr.strip()))
     return parse_rows(out.stdout)
+
+
+def for_csv(c):
+    """A cell as `campaign query` writes it: counts and flags as integers."""
+    out = dict(c)
+    out["borderline"] = int(bool(c["borderline"]))
+    if c["slips"] == c["slips"]:
+        out["slips"] = int(c["slips"])
+    return out
 
 
 def key(c):
@@ -147,17 +157,19 @@ def main(argv=None):
                         (paper, "regime_map_paper_size.csv")):
         if cells:
             with open(os.path.join(a.out, name), "w") as f:
-                f.write(regime_map.table_csv(cells))
+                f.write(regime_map.table_csv([for_csv(c) for c in cells]))
     write_csv(os.path.join(a.out, "repeats.csv"),
-              [c for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
+              [for_csv(c) for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
     seeds = sorted({s for r in repeats.values() for s in r})
     write_csv(os.path.join(a.out, "three_packings.csv"), table,
               ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +
               ["class", "still_borderline"])
+    rings = {"regime_map": "split 2 to 1 over 3 packings, or borderline (%d)",
+             "regime_map_paper_size": "borderline (%d)"}
     for cells, name in ((combined, "regime_map"), (paper, "regime_map_paper_size")):
         if not cells:
             continue
-        fig, _ = regime_map.draw(cells, plt)
+        fig, _ = regime_map.draw(cells, plt, rings[name])
         for ext in ("png", "svg"):
             fig.savefig(os.path.join(a.out, "%s.%s" % (name, ext)), dpi=110)
         plt.close(fig)
