@@ -252,10 +252,7 @@ void SlabPartition::gather_state(const Simulation& sim, Particles& whole,
         place_state(c, whole, g);
     }
     sets = sets_;
-    for (size_t s = 0; s < sets.size(); ++s) {  // the motion's state, the same on every rank
-        for (int a = 0; a < 3; ++a) sets[s].axis[a] = sim.sets[s].axis[a];
-        sets[s].anchor_offset = sim.sets[s].anchor_offset;
-    }
+    copy_motion_state(sim.sets, sets);  // the same on every rank
 }
 
 namespace {
@@ -299,20 +296,8 @@ Simulation SlabPartition::whole(const Simulation& sim) {
     Simulation w;
     gather_state(sim, w.p, w.sets);
     w.pairs = whole_history(comm_, sub_, sim.pairs);
-    w.box = sim.box;
-    w.ff = sim.ff;
-    w.ff.tethers.clear();
     w.bonds = bonds_;
-    w.observe = sim.observe;
-    w.series = sim.series;
-    w.integrator = sim.integrator;
-    w.dt = sim.dt;
-    w.skin = sim.skin;
-    w.step = sim.step;
-    w.sample_every = sim.sample_every;
-    w.dense_windows = sim.dense_windows;
-    w.forces_current = sim.forces_current;
-    w.fuse_steps = sim.fuse_steps;
+    copy_run_control(sim, w);
     return w;
 }
 
@@ -410,10 +395,7 @@ void SlabPartition::rebuild(Simulation& sim) {
     std::vector<const Carried*> order;
     const std::vector<Index> local_of = lay_out(sub_, owned, ghosts, border, order);
     std::vector<BoundarySet> sets = local_sets(sets_, local_of);
-    for (size_t s = 0; s < sets.size(); ++s) {  // the motion's state, the same on every rank
-        for (int a = 0; a < 3; ++a) sets[s].axis[a] = sim.sets[s].axis[a];
-        sets[s].anchor_offset = sim.sets[s].anchor_offset;
-    }
+    copy_motion_state(sim.sets, sets);  // the same on every rank
     sim.pairs = new_history(known, arrived_history, local_of, sub_.local_count(), sim.pairs.builds);
     sim.p = new_particles(whole_, order);
     std::string problem;

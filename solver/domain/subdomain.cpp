@@ -127,6 +127,29 @@ PairList local_history(const PairList& whole, const std::vector<Index>& global,
     return out;
 }
 
+void copy_run_control(const Simulation& from, Simulation& to) {
+    to.box = from.box;
+    to.ff = from.ff;
+    to.ff.tethers.clear();
+    to.observe = from.observe;
+    to.series = from.series;
+    to.integrator = from.integrator;
+    to.dt = from.dt;
+    to.skin = from.skin;
+    to.step = from.step;
+    to.sample_every = from.sample_every;
+    to.dense_windows = from.dense_windows;
+    to.forces_current = from.forces_current;
+    to.fuse_steps = from.fuse_steps;
+}
+
+void copy_motion_state(const std::vector<BoundarySet>& from, std::vector<BoundarySet>& to) {
+    for (size_t s = 0; s < to.size(); ++s) {
+        for (int a = 0; a < 3; ++a) to[s].axis[a] = from[s].axis[a];
+        to[s].anchor_offset = from[s].anchor_offset;
+    }
+}
+
 double halo_of(const Simulation& whole) {
     const double rmax = whole.p.size() > 0 ? whole.p.radius.maxCoeff() : 0.0;
     return 2.0 * rmax + whole.skin;
@@ -146,21 +169,9 @@ Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomai
 
     Simulation local;
     local.p = take_particles(whole.p, out.global);
-    local.box = whole.box;
-    local.ff = whole.ff;
-    local.ff.tethers.clear();
+    copy_run_control(whole, local);
     local.bonds = local_bonds(whole.bonds, local_of, out, local.p);
     local.sets = local_sets(whole.sets, local_of);
-    local.observe = whole.observe;
-    local.series = whole.series;
-    local.integrator = whole.integrator;
-    local.dt = whole.dt;
-    local.skin = whole.skin;
-    local.step = whole.step;
-    local.sample_every = whole.sample_every;
-    local.dense_windows = whole.dense_windows;
-    local.forces_current = whole.forces_current;
-    local.fuse_steps = whole.fuse_steps;
     local.ghosts = out.ghost;
     local.pairs = local_history(whole.pairs, out.global, local_of);
     Mat3X local_at_build(3, out.local_count());

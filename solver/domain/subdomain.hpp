@@ -49,6 +49,13 @@ struct Subdomain {
 // longer than the halo: the layer has blown up).
 Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomain& out);
 
+// What a rank's part and the whole run share besides particles, bonds, sets and pairs: the box,
+// the force field (its tethers are placed anew before each evaluation), the observables' setup,
+// the series and the run control.
+void copy_run_control(const Simulation& from, Simulation& to);
+// The sets' motion and its state (the same on every rank) from `from` onto `to`, set by set.
+void copy_motion_state(const std::vector<BoundarySet>& from, std::vector<BoundarySet>& to);
+
 // The halo of a simulation: the pair list's cutoff, 2 r_max + skin.
 double halo_of(const Simulation& whole);
 
