@@ -177,7 +177,7 @@ Simulation split(const Simulation& whole, const Slabs& slabs, int rank, Subdomai
     Mat3X local_at_build(3, out.local_count());
     for (Index l = 0; l < out.local_count(); ++l)
         local_at_build.col(l) = at_build.col(out.global[static_cast<size_t>(l)]);
-    local.prepare(&local_at_build);
+    local.build_lists(&local_at_build);
     local.pairs.builds = whole.pairs.builds;  // the same list, built again: the whole run's count
     return local;
 }

@@ -53,6 +53,10 @@ StabilityEstimate Simulation::stability() const {
     return est;
 }
 
+const Particles& Simulation::whole_particles() const {
+    return partition ? partition->whole_particles() : p;
+}
+
 int Simulation::set_index(const std::string& name) const {
     for (size_t s = 0; s < sets.size(); ++s)
         if (sets[s].name == name) return static_cast<int>(s);
@@ -62,6 +66,17 @@ int Simulation::set_index(const std::string& name) const {
 void Simulation::prepare(const Mat3X* x_at_build) {
     const double t = time();
     for (const BoundarySet& s : sets) place(s, p, t);
+    build_lists(x_at_build);
+    if (integrator == Integrator::velocity_verlet && !forces_current) {
+        // Fresh start: the initial forces, with dt = 0 so that no shear spring advances.
+        anchor_tethers();
+        compute_forces(p, ff, bonds, pairs, 0.0, ws);
+        forces_current = true;
+        if (step % sample_every == 0) sample();
+    }
+}
+
+void Simulation::build_lists(const Mat3X* x_at_build) {
     const std::vector<std::int32_t> body = rigid_bodies(sets, p.size());
     bonds.drop_within(body, p.size());
     exclusions = bonds.exclusions(p.size());
@@ -70,13 +85,6 @@ void Simulation::prepare(const Mat3X* x_at_build) {
     PairList fresh;
     build_pair_list(p, x_at_build ? *x_at_build : p.x, box, skin, exclusions, pairs, fresh);
     pairs = std::move(fresh);
-    if (integrator == Integrator::velocity_verlet && !forces_current) {
-        // Fresh start: the initial forces, with dt = 0 so that no shear spring advances.
-        anchor_tethers();
-        compute_forces(p, ff, bonds, pairs, 0.0, ws);
-        forces_current = true;
-        if (step % sample_every == 0) sample();
-    }
 }
 
 void Simulation::anchor_tethers() {

@@ -72,12 +72,20 @@ public:
     std::shared_ptr<Partition> partition;
 
     double time() const { return static_cast<double>(step) * dt; }
+    // The whole run's particles: this process's, or every rank's when spread over ranks (their
+    // static columns: radius, mass, kind, id).
+    const Particles& whole_particles() const;
 
     StabilityEstimate stability() const;
     // Builds the pair list (from `x_at_build` if given, for an exact restart), places the boundary
     // sets and, for velocity Verlet on a fresh start, evaluates the initial forces. Bonds within a
     // set without internal forces are removed here.
     void prepare(const Mat3X* x_at_build = nullptr);
+    // prepare() for the particles as they are, no set placed: the exclusions and the pair list
+    // (for a rank's part of a run spread over ranks, whose sets' motion may have been changed
+    // since they were placed: a fork's drive patch moves them at the next step, as in the whole
+    // run).
+    void build_lists(const Mat3X* x_at_build = nullptr);
     // Advances `steps` steps. Throws NumericalError on blow-up (the state is then not valid).
     void advance(std::int64_t steps,
                  const std::function<void(const Simulation&)>& progress = nullptr);

@@ -104,6 +104,35 @@ TEST_F(DemMpi, TwoRanksWriteTheOneProcessRunFile_AndItsCheckpointContinuesAtThre
     expect_same_run_file(whole, three);
 }
 
+// A fork: a checkpoint continued with a drive patch that vibrates the substrate, already well
+// under way at the fork (a quarter period before t', at 47 % of its envelope). The whole run moves
+// the vibrated members at its first step, not when the patch is applied; so must every rank (a
+// rank's part is not placed again when it is split).
+TEST_F(DemMpi, AForkThatVibratesASetGivesTheOneProcessRunFileAtTwoRanks) {
+    const std::string base = file("base.h5"), one = file("fork1.h5"), two = file("fork2.h5");
+    CommandResult r = run_command(dem + " run " + scene + " --steps 1000 --out " + base);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const double t_fork = 1000 * 1.5e-5;
+    const json patch = {{"boundary_sets",
+                         {{{"name", "substrate_outer"},
+                           {"y",
+                            {{"vibration",
+                              {{"amplitude", 1e-4},
+                               {"frequency", 1000},
+                               {"tau", 0.01},
+                               {"duration", 0.02},
+                               {"t_prime", t_fork + 0.00025}}}}}}}},
+                        {"dense_windows", {{t_fork, t_fork + 0.03}}}};
+    write_text(file("patch.json"), patch.dump());
+    const std::string fork =
+        " run --restart " + base + " --drive " + file("patch.json") + " --steps 1500 --out ";
+    r = run_command(dem + fork + one);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    r = run_command(mpirun(2) + dem + fork + two);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    expect_same_run_file(one, two);
+}
+
 TEST_F(DemMpi, MoreRanksThanSlabsIsOneLineOfBadInputBeforeAnyWork) {
     const CommandResult r =
         run_command(mpirun(6) + dem + " run " + scene + " --steps 10 --out " + file("x.h5"));
