@@ -13,3 +13,6 @@ target_link_libraries(bench_pair_kernel PRIVATE gouge_solver gouge_warnings)
 target_link_libraries(bench_energy_drift PRIVATE gouge_solver gouge_warnings)
 set_target_properties(bench_throughput bench_instruction_count bench_energy_drift bench_pair_kernel
     PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(bench_ranks ranks.cpp)
+target_link_libraries(bench_ranks PRIVATE gouge_bench_packing gouge_warnings)
+set_target_properties(bench_ranks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -31,6 +31,7 @@ add_library(gouge_solver STATIC
     domain/ghost_exchange.cpp
     domain/slab_partition.cpp
     domain/mpi_session.cpp
+    domain/traffic.cpp
 )
 target_include_directories(gouge_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gouge_solver SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

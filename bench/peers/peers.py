@@ -39,8 +39,8 @@ ESYS_WALL_BINS = 100
 ESYS_MIN_WORKERS = 2
 
 GROUP = {0: "gouge", 2: "substrate_roughness", 4: "driver_roughness"}  # HCP (1, 3) is dropped
-CODES = ("gouge", "esys", "liggghts", "lammps")
-LABEL = {"gouge": "gouge", "esys": "ESyS-Particle", "liggghts": "LIGGGHTS", "lammps": "LAMMPS"}
+CODES = ("gouge", "gouge_ranks", "esys", "liggghts", "lammps")
+LABEL = {"gouge": "gouge", "gouge_ranks": "gouge (MPI ranks)", "esys": "ESyS-Particle", "liggghts": "LIGGGHTS", "lammps": "LAMMPS"}
 EXECUTABLE = {"esys": "esysparticle", "liggghts": "liggghts", "lammps": "lmp"}
 
 
@@ -194,13 +194,16 @@ def gouge_scene(meta, dt, sample_every):
     }
 
 
-def run_gouge(args, meta, procs, steps, sample_steps, out_dir, dem=None):
+def run_gouge(args, meta, procs, steps, sample_steps, out_dir, dem=None, ranks=False):
+    """procs OpenMP threads in one process, or (ranks) procs MPI ranks of one thread each."""
     every = sample_steps[1] - sample_steps[0] if len(sample_steps) > 1 else steps
     scene = os.path.join(out_dir, "scene.json")
     json.dump(gouge_scene(meta, DT, every), open(scene, "w"), indent=1)
     out = os.path.join(out_dir, "run.h5")
-    text = run_cmd([dem or args.dem, "run", scene, "--out", out, "--steps", str(steps), "--threads",
-                    str(procs)], log_path=os.path.join(out_dir, "log.txt"))
+    launch = mpirun(procs) if ranks and procs > 1 else []
+    threads = 1 if ranks else procs
+    text = run_cmd(launch + [dem or args.dem, "run", scene, "--out", out, "--steps", str(steps),
+                             "--threads", str(threads)], log_path=os.path.join(out_dir, "log.txt"))
     m = re.search(r"\[info\] done: (\d+) steps in ([0-9.eE+-]+) s", text)
     if not m:
         raise RuntimeError("gouge: no timing line in " + out_dir)
@@ -465,8 +468,12 @@ def run_gouge_before(args, meta, procs, steps, sample_steps, out_dir):
     return run_gouge(args, meta, procs, steps, sample_steps, out_dir, dem=args.dem_before)
 
 
-RUNNERS = {"gouge": run_gouge, "before": run_gouge_before, "esys": run_esys,
-           "liggghts": run_liggghts, "lammps": run_lammps}
+def run_gouge_ranks(args, meta, procs, steps, sample_steps, out_dir):
+    return run_gouge(args, meta, procs, steps, sample_steps, out_dir, ranks=True)
+
+
+RUNNERS = {"gouge": run_gouge, "gouge_ranks": run_gouge_ranks, "before": run_gouge_before,
+           "esys": run_esys, "liggghts": run_liggghts, "lammps": run_lammps}
 # The peers proper: the "faster peer" column compares gouge with the faster of these two.
 MD_PEERS = ("liggghts", "lammps")
 
@@ -502,7 +509,7 @@ def core_round_trip(args):
 
 
 def available(code, args):
-    if code == "gouge":
+    if code in ("gouge", "gouge_ranks"):
         return os.access(args.dem, os.X_OK), "no executable " + args.dem
     if code == "before":
         return os.access(args.dem_before, os.X_OK), "no executable " + args.dem_before
@@ -568,10 +575,10 @@ def benchmark(args, codes, sizes):
     return rows
 
 
-def faster_peer_ratio(by):
-    """gouge's median over the faster of LIGGGHTS and LAMMPS (None without either)."""
+def faster_peer_ratio(by, code="gouge"):
+    """gouge's median (or `code`'s) over the faster of LIGGGHTS and LAMMPS (None without either)."""
     rates = [by[c]["median"] for c in MD_PEERS if c in by and by[c]["median"]]
-    gouge = by.get("gouge", {}).get("median")
+    gouge = by.get(code, {}).get("median")
     return gouge / max(rates) if len(rates) == len(MD_PEERS) and gouge else None
 
 
@@ -583,6 +590,9 @@ def print_table(rows, codes, args):
         head += ["gouge/" + LABEL[c] for c in peers]
     if faster:
         head.append("gouge/faster of LIGGGHTS, LAMMPS")
+    ranks_faster = "gouge_ranks" in codes and sum(c in codes for c in MD_PEERS) == 2
+    if ranks_faster:
+        head.append("gouge (MPI ranks)/faster of LIGGGHTS, LAMMPS")
     lines = []
     for n, p in sorted({(r["particles"], r["procs"]) for r in rows}):
         by = {r["code"]: r for r in rows if r["particles"] == n and r["procs"] == p}
@@ -594,6 +604,9 @@ def print_table(rows, codes, args):
         if faster:
             ratio = faster_peer_ratio(by)
             cells.append("%.2f" % ratio if ratio else "n/a")
+        if ranks_faster:
+            ratio = faster_peer_ratio(by, "gouge_ranks")
+            cells.append("%.2f" % ratio if ratio else "n/a")
         lines.append(cells)
     width = [max(len(h), *(len(l[k]) for l in lines)) for k, h in enumerate(head)]
     print()
@@ -603,8 +616,8 @@ def print_table(rows, codes, args):
     print("-+-".join("-" * w for w in width))
     for l in lines:
         print(" | ".join(c.ljust(w) for c, w in zip(l, width)))
-    print("procs: gouge OpenMP threads; LIGGGHTS and LAMMPS MPI ranks; ESyS-Particle worker "
-          "ranks (plus its master rank)")
+    print("procs: gouge OpenMP threads (gouge (MPI ranks): MPI ranks of one thread); LIGGGHTS "
+          "and LAMMPS MPI ranks; ESyS-Particle worker ranks (plus its master rank)")
     if "before" in codes:
         print("%s: gouge built from %s, timed in the same interleaved repeats"
               % (LABEL["before"], args.dem_before))
@@ -691,7 +704,8 @@ def main():
     ap.add_argument("--steps", type=int, default=2000, help="steps per timed run (default 2000)")
     ap.add_argument("--repeats", type=int, default=3, help="repeats, median (default 3)")
     ap.add_argument("--procs", default="1,2", help="process/thread counts (default 1,2)")
-    ap.add_argument("--codes", default=",".join(CODES), help="subset of gouge,esys,liggghts,lammps")
+    ap.add_argument("--codes", default=",".join(CODES),
+                    help="subset of " + ",".join(CODES) + " (gouge_ranks: gouge over MPI ranks)")
     ap.add_argument("--sanity-steps", type=int, default=2000,
                     help="steps of the cross-code sanity run on the smallest size (0: skip)")
     ap.add_argument("--workdir", default=os.path.join(ROOT, "build", "peers"))

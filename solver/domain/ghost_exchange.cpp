@@ -1,6 +1,7 @@
 #include "domain/ghost_exchange.hpp"
 
 #include "domain/ordered_gather.hpp"
+#include "domain/traffic.hpp"
 
 #include <stdexcept>
 #include <vector>
@@ -48,6 +49,7 @@ void exchange_ghosts(MPI_Comm comm, const Subdomain& sub, Particles& p) {
     for (size_t k = 0; k < n; ++k) {
         const Neighbour& nb = sub.neighbours[k];
         pack(p, nb.send, out[k]);
+        count_sent(static_cast<std::int64_t>(out[k].size() * sizeof(double)), 1);
         requests.emplace_back();
         MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, nb.rank, tag_ghosts,
                   comm, &requests.back());

@@ -1,5 +1,7 @@
 #include "domain/ordered_gather.hpp"
 
+#include "domain/traffic.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
@@ -8,6 +10,12 @@
 namespace gouge::domain {
 
 namespace {
+
+int ranks_of(MPI_Comm comm) {
+    int ranks = 1;
+    MPI_Comm_size(comm, &ranks);
+    return ranks;
+}
 
 // Counts and displacements of an MPI_Allgatherv whose rank r sends counts[r] items.
 std::vector<int> displacements(const std::vector<int>& counts) {
@@ -30,11 +38,13 @@ std::vector<double> gather_in_order(MPI_Comm comm, const std::vector<std::int64_
         throw std::logic_error("gather_in_order: " + std::to_string(values.size()) +
                                " values for " + std::to_string(keys.size()) + " keys of width " +
                                std::to_string(width));
-    int ranks = 1;
-    MPI_Comm_size(comm, &ranks);
+    const int ranks = ranks_of(comm);
     const int mine = static_cast<int>(keys.size());
     std::vector<int> counts(static_cast<size_t>(ranks), 0);
     MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    count_to_every_rank(ranks,
+                        static_cast<std::int64_t>(sizeof(int) + sizeof(std::int64_t) * keys.size() +
+                                                  sizeof(double) * values.size()));
     const int total = std::accumulate(counts.begin(), counts.end(), 0);
     std::vector<std::int64_t> all_keys(static_cast<size_t>(total));
     std::vector<double> all_values(static_cast<size_t>(total) * static_cast<size_t>(width));
@@ -79,18 +89,21 @@ Vec3 sum_in_order(MPI_Comm comm, const std::vector<std::int64_t>& keys,
 std::int64_t sum_counts(MPI_Comm comm, std::int64_t local) {
     std::int64_t out = 0;
     MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_SUM, comm);
+    count_to_every_rank(ranks_of(comm), sizeof local);
     return out;
 }
 
 std::int64_t max_over_ranks(MPI_Comm comm, std::int64_t local) {
     std::int64_t out = 0;
     MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_MAX, comm);
+    count_to_every_rank(ranks_of(comm), sizeof local);
     return out;
 }
 
 bool any_rank(MPI_Comm comm, bool local) {
     int in = local ? 1 : 0, out = 0;
     MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm);
+    count_to_every_rank(ranks_of(comm), sizeof in);
     return out != 0;
 }
 

@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 #include "domain/ghost_exchange.hpp"
 #include "domain/ordered_gather.hpp"
+#include "domain/traffic.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -56,9 +57,11 @@ std::vector<std::vector<T>> swap(MPI_Comm comm, const std::vector<Neighbour>& ne
                                  const std::vector<std::vector<T>>& out, int tag) {
     const size_t n = neighbours.size();
     std::vector<MPI_Request> sends(n);
-    for (size_t k = 0; k < n; ++k)
+    for (size_t k = 0; k < n; ++k) {
         MPI_Isend(out[k].data(), static_cast<int>(out[k].size() * sizeof(T)), MPI_BYTE,
                   neighbours[k].rank, tag, comm, &sends[k]);
+        count_sent(static_cast<std::int64_t>(out[k].size() * sizeof(T)), 1);
+    }
     std::vector<std::vector<T>> in(n);
     for (size_t k = 0; k < n; ++k) {
         MPI_Status status;
@@ -177,12 +180,15 @@ SlabPartition::SlabPartition(MPI_Comm comm, const Simulation& whole, const Slabs
 }
 
 StepVerdict SlabPartition::agree(const StepVerdict& mine) {
+    const PurposeScope purpose(Purpose::agreement);
     int in[3] = {mine.failed, mine.rebuild, mine.stop}, out[3] = {0, 0, 0};
     MPI_Allreduce(in, out, 3, MPI_INT, MPI_MAX, comm_);
+    count_to_every_rank(sub_.slabs.ranks, sizeof in);
     return StepVerdict{out[0] != 0, out[1] != 0, out[2] != 0};
 }
 
 void SlabPartition::exchange(Simulation& sim) {
+    const PurposeScope purpose(Purpose::ghosts);
     exchange_ghosts(comm_, sub_, sim.p);
 }
 
@@ -202,6 +208,7 @@ double SlabPartition::smallest_radius() const {
 
 Vec3 SlabPartition::member_sum(const Simulation& sim, int s,
                                const std::function<Vec3(size_t k, Index l)>& term) {
+    const PurposeScope purpose(Purpose::set_sums);
     const BoundarySet& set = sim.sets[static_cast<size_t>(s)];
     std::vector<std::int64_t> keys;
     std::vector<Vec3> terms;
@@ -293,6 +300,7 @@ PairList whole_history(MPI_Comm comm, const Subdomain& sub, const PairList& loca
 }  // namespace
 
 Simulation SlabPartition::whole(const Simulation& sim) {
+    const PurposeScope purpose(Purpose::checkpoints);
     Simulation w;
     gather_state(sim, w.p, w.sets);
     w.pairs = whole_history(comm_, sub_, sim.pairs);
@@ -302,6 +310,7 @@ Simulation SlabPartition::whole(const Simulation& sim) {
 }
 
 std::vector<double> SlabPartition::sample(const Simulation& sim) {
+    const PurposeScope purpose(Purpose::samples);
     std::vector<BoundarySet> sets;
     gather_state(sim, whole_, sets);
     ContactCounts counts = count_contacts(sim.pairs, sim.ws, sim.ghosts), all;
@@ -309,6 +318,9 @@ std::vector<double> SlabPartition::sample(const Simulation& sim) {
                   static_cast<int>(counts.touching.size()), MPI_INT64_T, MPI_SUM, comm_);
     MPI_Allreduce(counts.slipping.data(), all.slipping.data(),
                   static_cast<int>(counts.slipping.size()), MPI_INT64_T, MPI_SUM, comm_);
+    count_to_every_rank(sub_.slabs.ranks,
+                        static_cast<std::int64_t>(sizeof(std::int64_t) * (counts.touching.size() +
+                                                                          counts.slipping.size())));
     return sample_observables(sim.time(), sim.step, whole_, all, sets, sim.observe);
 }
 
@@ -369,6 +381,7 @@ void sort_out_histories(const PairList& pairs, const Subdomain& sub, const std::
 }  // namespace
 
 void SlabPartition::rebuild(Simulation& sim) {
+    const PurposeScope purpose(Purpose::rebuild);
     const std::vector<Neighbour>& nbs = sub_.neighbours;
     // Exchange: the owned particles that left the slab go to the rank that owns them now, with
     // the history of every pair they are in.
@@ -409,7 +422,7 @@ void SlabPartition::rebuild(Simulation& sim) {
     sim.ghosts = sub_.ghost;
     sim.ws = ForceWorkspace{};
     sim.ff.tethers.clear();
-    sim.prepare();
+    sim.build_lists();
 }
 
 Simulation spread(MPI_Comm comm, const Simulation& whole) {
