@@ -9,6 +9,7 @@
 #include "core/stop.hpp"
 #include "db/migrations.hpp"
 #include "db/store.hpp"
+#include "domain/mpi_session.hpp"
 #include "engine/skin_option.hpp"
 #include "farm/farm.hpp"
 #include "farm/mpi_farm.hpp"
@@ -23,7 +24,6 @@
 #include "plan/remaining.hpp"
 
 #include <CLI/CLI.hpp>
-#include <mpi.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -43,11 +43,6 @@ using namespace gouge;
 namespace fs = std::filesystem;
 
 namespace {
-
-bool under_mpirun() {
-    return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") ||
-           std::getenv("PMIX_RANK");
-}
 
 // Held for the life of the process: a second `campaign run` on the same folder is refused.
 int lock_folder(const plan::Layout& layout) {
@@ -80,29 +75,21 @@ bool folder_in_use(const plan::Layout& layout) {
 // How `run` and `resume` use this machine; none of it is part of the campaign.
 struct MachineOptions {
     int jobs = 0, threads = 0;
-    double skin = 0;  // > 0: the pair list's skin of every stage (campaign::Spec::skin)
+    int ranks_per_run = 1;  // under mpirun: the ranks each run is spread over
+    double skin = 0;        // > 0: the pair list's skin of every stage (campaign::Spec::skin)
 };
 
-int run_or_resume(const std::string& file, std::string workdir, MachineOptions m, int rank,
-                  int ranks) {
-    campaign::Spec spec = campaign::read_spec(file);
-    spec.skin = m.skin;
-    int& jobs = m.jobs;
-    const int threads = m.threads;
-    if (workdir.empty()) workdir = "runs/" + spec.name;
-    plan::Layout layout{fs::absolute(workdir).string()};
-    if (rank > 0) {  // MPI worker
-        farm::mpi_worker_loop(spec, threads > 0 ? threads : 1);
-        return 0;
-    }
+// The campaign folder made ready for the scheduler, which alone holds it (its lock, for the life
+// of the process): the spec written, its runs in the database, finished stages verified.
+std::unique_ptr<db::Store> open_folder(const campaign::Spec& spec, const std::string& file,
+                                       const plan::Layout& layout) {
     // A scene the first run would refuse is bad input now, before the folder is set up.
     plan::check_scenes_load(spec, std::cerr);
     fs::create_directories(layout.dir);
-    const int lock = lock_folder(layout);
-    (void)lock;
+    (void)lock_folder(layout);
     const std::string hash = canonical_hash(spec.canonical);
-    db::Store store(layout.db());
-    if (const auto existing = store.campaign_hash(); existing && *existing != hash)
+    auto store = std::make_unique<db::Store>(layout.db());
+    if (const auto existing = store->campaign_hash(); existing && *existing != hash)
         throw ConfigError(file + ": " + layout.dir + " holds a different campaign (hash " +
                           *existing + ", this file " + hash +
                           "); use another --workdir or the original file");
@@ -113,33 +100,30 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
         fs::rename(layout.spec() + ".tmp", layout.spec());
     }
     const int id =
-        store.ensure_campaign(spec.name, fs::absolute(file).string(), hash, spec.canonical.dump());
-    store.reset_interrupted();
-    if (const int failed = store.retry_failed(); failed > 0)
+        store->ensure_campaign(spec.name, fs::absolute(file).string(), hash, spec.canonical.dump());
+    store->reset_interrupted();
+    if (const int failed = store->retry_failed(); failed > 0)
         std::cerr << "[info] retrying " << failed << " run(s) that failed before\n";
-    for (const auto& row : plan::plan_runs(spec)) store.add_run(id, row);
-    farm::verify_finished_stages(spec, layout, store, std::cerr);
+    for (const auto& row : plan::plan_runs(spec)) store->add_run(id, row);
+    farm::verify_finished_stages(spec, layout, *store, std::cerr);
+    return store;
+}
 
+// One run per core, one thread each by default (side by side beats two threads on one run).
+std::unique_ptr<farm::Farm> local_farm(const campaign::Spec& spec, MachineOptions m) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::unique_ptr<farm::Farm> f;
-    if (ranks > 1) {
-        f = farm::mpi_farm(ranks, threads > 0 ? threads : 1);
-    } else {
-        // Default: one run per core, one thread each (side by side beats two threads on one run).
-        if (jobs <= 0) jobs = threads > 0 ? std::max(1, cores / threads) : cores;
-        const int per = threads > 0 ? threads : std::max(1, cores / jobs);
-        f = farm::local_farm(spec, jobs, per);
-    }
-    std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f->describe()
+    const int jobs = m.jobs > 0 ? m.jobs : m.threads > 0 ? std::max(1, cores / m.threads) : cores;
+    const int per = m.threads > 0 ? m.threads : std::max(1, cores / jobs);
+    return farm::local_farm(spec, jobs, per);
+}
+
+// Runs the campaign on the farm and says how it ended; the exit code.
+int conduct(const campaign::Spec& spec, const plan::Layout& layout, db::Store& store,
+            farm::Farm& f) {
+    std::cerr << "[info] campaign " << spec.name << " in " << layout.dir << " (" << f.describe()
               << ")\n";
-    farm::CampaignTotals o;
-    try {  // the farm stops on an error too (MPI workers wait for their stop, threads are joined)
-        o = farm::run_campaign(spec, layout, store, *f, std::cerr);
-    } catch (...) {
-        f->shutdown();
-        throw;
-    }
-    f->shutdown();
+    const farm::CampaignTotals o = farm::run_campaign(spec, layout, store, f, std::cerr);
+    f.shutdown();
     if (stop_requested()) {
         std::cerr << "[info] stopped by " << stop_signal_name() << ": " << o.done
                   << " runs done, the runs in flight back to pending; `campaign resume "
@@ -157,6 +141,39 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
                   << ": " << o.naive_particle_steps / o.particle_steps << "x more\n";
     fill_folder_readings(layout.dir, std::cerr);
     return o.failed > 0 || o.not_run > 0 ? 1 : 0;
+}
+
+// Under mpirun every rank comes here: the workers execute jobs, rank 0 sets up the folder and
+// schedules. Rank 0 makes its farm first, so that whatever stops it also stops the workers.
+int run_or_resume(const std::string& file, std::string workdir, MachineOptions m, int rank,
+                  int ranks) {
+    campaign::Spec spec = campaign::read_spec(file);
+    spec.skin = m.skin;
+    if (workdir.empty()) workdir = "runs/" + spec.name;
+    const plan::Layout layout{fs::absolute(workdir).string()};
+    const int threads = m.threads > 0 ? m.threads : 1;
+    std::unique_ptr<farm::Farm> f;
+    if (ranks > 1) {
+        const farm::WorkerGroups groups = farm::worker_groups(ranks, m.ranks_per_run);
+        if (rank > 0) {
+            farm::mpi_worker_loop(spec, groups, threads);
+            return 0;
+        }
+        f = farm::mpi_farm(groups, threads);
+    } else if (m.ranks_per_run > 1) {
+        throw ConfigError("--ranks-per-run " + std::to_string(m.ranks_per_run) +
+                          " spreads each run over MPI ranks: start the campaign under mpirun -np " +
+                          std::to_string(m.ranks_per_run + 1) +
+                          " or more (rank 0 schedules, the others run)");
+    }
+    try {  // the farm stops on an error too (MPI workers wait for their stop, threads are joined)
+        const auto store = open_folder(spec, file, layout);
+        if (!f) f = local_farm(spec, m);
+        return conduct(spec, layout, *store, *f);
+    } catch (...) {
+        if (f) f->shutdown();
+        throw;
+    }
 }
 
 // "1 h 52 min", "14 min", "40 s".
@@ -311,6 +328,10 @@ void add_run_commands(CLI::App& app, CommandLine& cl) {
         c->add_option("--threads-per-run", cl.machine.threads,
                       "OpenMP threads per run (default cores / jobs)")
             ->check(CLI::PositiveNumber);
+        c->add_option("--ranks-per-run", cl.machine.ranks_per_run,
+                      "under mpirun: the MPI ranks each run is spread over (rank 0 schedules; "
+                      "ranks left over run alone)")
+            ->check(CLI::PositiveNumber);
         add_skin_option(c, cl.machine.skin, "of every stage instead of the scene's");
     }
 }
@@ -374,13 +395,8 @@ int run_command_line(const CommandLine& cl, int rank, int ranks) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    int rank = 0, ranks = 1;
-    const bool mpi = under_mpirun();
-    if (mpi) {
-        MPI_Init(&argc, &argv);
-        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-        MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-    }
+    const domain::MpiSession mpi(argc, argv);
+    const int rank = mpi.rank(), ranks = mpi.size();
     install_stop_handlers();  // SIGINT / SIGTERM: the runs in flight stop between steps
     CLI::App app{"campaign: run a study of the gouge DEM solver, resume it, query its results"};
     app.require_subcommand(1);
@@ -393,13 +409,13 @@ int main(int argc, char** argv) {
         code = run_command_line(cl, rank, ranks);
     } catch (const CLI::ParseError& e) {
         code = app.exit(e) == 0 ? 0 : 2;
-    } catch (const ConfigError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+    } catch (const ConfigError& e) {  // bad input: the same on every rank, said once
+        if (rank == 0) std::cerr << "error: " << e.what() << "\n";
         code = 2;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << (rank > 0 ? "[rank " + std::to_string(rank) + "] " : "")
+                  << e.what() << "\n";
         code = 1;
     }
-    if (mpi) MPI_Finalize();
     return code;
 }

@@ -22,13 +22,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// What every job's run needs besides its own fields.
+struct Context {
+    const campaign::Spec& spec;
+    const json& event;
+    const Emit& emit;
+    Placement& placement;
+    bool placed = false;  // placement.place was called (it may have thrown)
+};
+
 json result_of(const json& job, const Simulation& sim, const RunSummary& s,
                const Provenance& prov) {
     json r = job;
     r["event"] = "done";
     r["seconds"] = s.seconds;
     r["steps"] = s.steps;
-    r["particles"] = sim.p.size();
+    r["particles"] = sim.whole_particles().size();
     r["time_end"] = sim.time();
     r["provenance"] = {{"gouge_version", prov.gouge_version},
                        {"git_hash", prov.git_hash},
@@ -72,32 +81,38 @@ RunRequest request_for(const std::string& out, const char* label) {
     return req;
 }
 
-void run(const campaign::Spec& spec, const ConsolidateJob& job, const json& event,
-         const Emit& emit) {
+// Places the prepared run, executes it and emits its result.
+void execute_placed(Context& c, Simulation& sim, const json& scene, const Provenance& prov,
+                    const RunRequest& req) {
+    c.placed = true;
+    c.placement.place(sim);
+    const RunSummary s = execute_run(sim, scene, prov, req);
+    c.emit(result_of(c.event, sim, s, prov));
+}
+
+void run(Context& c, const ConsolidateJob& job) {
     RunRequest req = request_for(job.out, "consolidate");
-    const json scene = plan::consolidation_scene(spec, job.pressure_mpa);
-    LoadedScene loaded = load_scene(scene, spec.file, spec.scene_folder);
-    (void)check_time_step(loaded.sim, loaded.dt_safety, spec.file);  // warned by the preflight
-    apply_speed_settings(spec, loaded.sim);
+    const json scene = plan::consolidation_scene(c.spec, job.pressure_mpa);
+    LoadedScene loaded = load_scene(scene, c.spec.file, c.spec.scene_folder);
+    (void)check_time_step(loaded.sim, loaded.dt_safety, c.spec.file);  // warned by the preflight
+    apply_speed_settings(c.spec, loaded.sim);
     loaded.sim.prepare();
     req.steps = loaded.steps;
     req.settle = loaded.settle;
-    const Provenance prov = current_provenance(loaded.scene, job.run);
-    const RunSummary s = execute_run(loaded.sim, loaded.scene, prov, req);
-    emit(result_of(event, loaded.sim, s, prov));
+    execute_placed(c, loaded.sim, loaded.scene, current_provenance(loaded.scene, job.run), req);
 }
 
-void run(const campaign::Spec& spec, const ReferenceJob& job, const json& event, const Emit& emit) {
+void run(Context& c, const ReferenceJob& job) {
     RunRequest req = request_for(job.out, "reference");
-    plan::ShearCell cell = plan::shear_cell(spec, job.pressure_mpa, spec.shear.velocity);
+    plan::ShearCell cell = plan::shear_cell(c.spec, job.pressure_mpa, c.spec.shear.velocity);
     if (job.velocity > 0) cell.velocity = job.velocity;
     if (job.servo_gain > 0) cell.servo_gain = job.servo_gain;
     RestoredRun r =
-        job.resume.empty() ? shear_start(spec, job.start, cell) : restore(spec, job.resume);
+        job.resume.empty() ? shear_start(c.spec, job.start, cell) : restore(c.spec, job.resume);
     const std::int64_t first_step = r.sim.step;
     req.steps = steps_until(r.sim, job.until);
     const std::int64_t total = std::max<std::int64_t>(1, req.steps);
-    req.checkpoint_every = spec.shear.checkpoint_every;
+    req.checkpoint_every = c.spec.shear.checkpoint_every;
     req.checkpoint_at = job.checkpoint_at;
     req.checkpoint_prefix = job.checkpoint_prefix;
     // Steps and wall seconds of this attempt so far: `campaign status` takes its rate from
@@ -105,71 +120,74 @@ void run(const campaign::Spec& spec, const ReferenceJob& job, const json& event,
     const auto started = std::chrono::steady_clock::now();
     req.on_checkpoint = [&](const std::string& path, std::int64_t step) {
         const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - started;
-        emit({{"event", "progress"},
-              {"job", event},
-              {"checkpoint", path},
-              {"progress", static_cast<double>(step - first_step) / total},
-              {"steps", step - first_step},
-              {"seconds", elapsed.count()},
-              {"particles", r.sim.p.size()}});
+        c.emit({{"event", "progress"},
+                {"job", c.event},
+                {"checkpoint", path},
+                {"progress", static_cast<double>(step - first_step) / total},
+                {"steps", step - first_step},
+                {"seconds", elapsed.count()},
+                {"particles", r.sim.whole_particles().size()}});
     };
-    const Provenance prov = current_provenance(r.scene, job.run);
-    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-    emit(result_of(event, r.sim, s, prov));
+    execute_placed(c, r.sim, r.scene, current_provenance(r.scene, job.run), req);
 }
 
 // Starts from the latest reference checkpoint at or before the fork time (or from the start of
 // shear), and advances to the fork time: bit for bit the reference's state there.
-void run(const campaign::Spec& spec, const ForkPointJob& job, const json& event, const Emit& emit) {
+void run(Context& c, const ForkPointJob& job) {
     RunRequest req = request_for(job.out, "fork");
     std::string best;
     double best_time = -1;
-    for (const ReferenceCheckpoint& c : job.checkpoints)
-        if (c.time <= job.fork_time + 1e-12 && c.time > best_time && fs::exists(c.path))
-            best = c.path, best_time = c.time;
-    RestoredRun r = best.empty()
-                        ? shear_start(spec, job.start,
-                                      plan::shear_cell(spec, job.pressure_mpa, spec.shear.velocity))
-                        : restore(spec, best);
+    for (const ReferenceCheckpoint& cp : job.checkpoints)
+        if (cp.time <= job.fork_time + 1e-12 && cp.time > best_time && fs::exists(cp.path))
+            best = cp.path, best_time = cp.time;
+    RestoredRun r =
+        best.empty()
+            ? shear_start(c.spec, job.start,
+                          plan::shear_cell(c.spec, job.pressure_mpa, c.spec.shear.velocity))
+            : restore(c.spec, best);
     req.steps = steps_until(r.sim, job.fork_time);
-    const Provenance prov = current_provenance(r.scene, job.reference);
-    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-    emit(result_of(event, r.sim, s, prov));
+    execute_placed(c, r.sim, r.scene, current_provenance(r.scene, job.reference), req);
 }
 
 // A perturbed run ends at the window's end plus the extension; a clock-advance run goes on to
 // the scheduler's `until` (past the reference's next slip).
-void run_perturbed(const campaign::Spec& spec, const PerturbedJob& job, std::optional<double> until,
-                   const json& event, const Emit& emit) {
+void run_perturbed(Context& c, const PerturbedJob& job, std::optional<double> until) {
     RunRequest req = request_for(job.out, "perturbed");
-    RestoredRun r = restore(spec, job.start);
-    const json patch = plan::vibration_patch(spec, job.amplitude, job.t_prime, job.twin);
+    RestoredRun r = restore(c.spec, job.start);
+    const json patch = plan::vibration_patch(c.spec, job.amplitude, job.t_prime, job.twin);
     apply_drive_patch(r.sim, patch, "vibration patch");
     r.scene["drive_patches"].push_back({{"time", r.sim.time()}, {"patch", patch}});
-    req.steps = steps_until(r.sim, until.value_or(plan::run_end(spec, job.t_prime)));
-    const Provenance prov = current_provenance(r.scene, job.run);
-    const RunSummary s = execute_run(r.sim, r.scene, prov, req);
-    emit(result_of(event, r.sim, s, prov));
+    req.steps = steps_until(r.sim, until.value_or(plan::run_end(c.spec, job.t_prime)));
+    execute_placed(c, r.sim, r.scene, current_provenance(r.scene, job.run), req);
 }
 
-void run(const campaign::Spec& spec, const PerturbedJob& job, const json& event, const Emit& emit) {
-    run_perturbed(spec, job, std::nullopt, event, emit);
+void run(Context& c, const PerturbedJob& job) {
+    run_perturbed(c, job, std::nullopt);
 }
 
-void run(const campaign::Spec& spec, const ClockAdvanceJob& job, const json& event,
-         const Emit& emit) {
-    run_perturbed(spec, job.perturbed, job.until, event, emit);
+void run(Context& c, const ClockAdvanceJob& job) {
+    run_perturbed(c, job.perturbed, job.until);
 }
 
-void run_job(const campaign::Spec& spec, const json& event, const Emit& emit) {
-    std::visit([&](const auto& job) { run(spec, job, event, emit); }, job_from_json(event));
-}
+class WholeRunHere final : public Placement {
+public:
+    void place(Simulation&) override {}
+    void failed_before_placing(const std::string&) override {}
+};
 
 }  // namespace
 
-void execute_job(const campaign::Spec& spec, const json& job, int threads, const Emit& emit) {
+Placement& whole_run_here() {
+    static WholeRunHere here;
+    return here;
+}
+
+void execute_job(const campaign::Spec& spec, const json& job, int threads, const Emit& emit,
+                 Placement& placement) {
     if (threads > 0) omp_set_num_threads(threads);
+    Context c{spec, job, emit, placement};
     auto fail = [&](const std::string& what, bool transient) {
+        if (!c.placed) placement.failed_before_placing(what);
         json e = job;
         e["event"] = "failed";
         e["error"] = what;
@@ -177,7 +195,7 @@ void execute_job(const campaign::Spec& spec, const json& job, int threads, const
         emit(e);
     };
     try {
-        run_job(spec, job, emit);
+        std::visit([&](const auto& j) { run(c, j); }, job_from_json(job));
     } catch (const Interrupted& e) {  // a stop signal: the run goes back to pending
         json ev = job;
         ev["event"] = "interrupted";

@@ -28,17 +28,24 @@ MpiSession::~MpiSession() {
 
 std::string MpiSession::lines_of_every_rank(const std::string& line) const {
     if (!active_ || size_ == 1) return line;
+    return domain::lines_of_every_rank(MPI_COMM_WORLD, line);
+}
+
+std::string lines_of_every_rank(MPI_Comm comm, const std::string& line) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
     const int length = static_cast<int>(line.size());
-    std::vector<int> lengths(static_cast<size_t>(size_));
-    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::vector<int> at(static_cast<size_t>(size_), 0);
+    std::vector<int> lengths(static_cast<size_t>(size));
+    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
+    std::vector<int> at(static_cast<size_t>(size), 0);
     for (size_t r = 1; r < at.size(); ++r) at[r] = at[r - 1] + lengths[r - 1];
-    std::string all(rank_ == 0 ? static_cast<size_t>(at.back() + lengths.back()) : 0, '\0');
+    std::string all(rank == 0 ? static_cast<size_t>(at.back() + lengths.back()) : 0, '\0');
     MPI_Gatherv(line.data(), length, MPI_CHAR, all.data(), lengths.data(), at.data(), MPI_CHAR, 0,
-                MPI_COMM_WORLD);
-    if (rank_ != 0) return "";
+                comm);
+    if (rank != 0) return "";
     std::string out = line;
-    for (int r = 1; r < size_; ++r) {
+    for (int r = 1; r < size; ++r) {
         const std::string other = all.substr(static_cast<size_t>(at[static_cast<size_t>(r)]),
                                              static_cast<size_t>(lengths[static_cast<size_t>(r)]));
         if (other != line) out += "\n[rank " + std::to_string(r) + "] " + other;

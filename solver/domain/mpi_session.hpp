@@ -3,6 +3,8 @@
 // started the process (Open MPI, MPICH or PMIx set their environment), so that a plain `dem run`
 // never touches MPI. Finalised when the session ends.
 
+#include <mpi.h>
+
 #include <string>
 
 namespace gouge::domain {
@@ -20,8 +22,7 @@ public:
     // Ends every rank at once with this exit code: for an error that only this rank met while
     // the others may wait for it.
     [[noreturn]] void abort(int code);
-    // Every rank's line for one failure they all met (collective): rank 0's, then each other
-    // rank's that differs from it, as "[rank r] line". Empty on the ranks other than 0.
+    // domain::lines_of_every_rank over MPI_COMM_WORLD (below); just `line` without mpirun.
     std::string lines_of_every_rank(const std::string& line) const;
 
 private:
@@ -31,5 +32,9 @@ private:
 
 // Whether a launcher (mpirun) started this process.
 bool launched_by_mpirun();
+
+// Every rank's line for one failure they all met (collective over `comm`): on its rank 0, that
+// rank's line, then each other rank's that differs from it, as "[rank r] line"; elsewhere empty.
+std::string lines_of_every_rank(MPI_Comm comm, const std::string& line);
 
 }  // namespace gouge::domain

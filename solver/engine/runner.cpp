@@ -115,7 +115,7 @@ RunSummary execute_run(Simulation& sim, const nlohmann::json& scene, const Prove
     const std::int64_t first = sim.step, last = sim.step + req.steps;
     const std::set<std::int64_t> stops = checkpoint_steps(sim, req);
 
-    const Particles& all = sim.partition ? sim.partition->whole_particles() : sim.p;
+    const Particles& all = sim.whole_particles();
     const bool speaks = !sim.partition || sim.partition->writes_files();
     const bool tty = isatty(STDERR_FILENO) != 0;
     const auto start = clock::now();

@@ -27,6 +27,14 @@ namespace {
 const std::string bin = std::string(GOUGE_BINARY_DIR) + "/bin/campaign";
 const std::string smoke = std::string(GOUGE_SOURCE_DIR) + "/campaigns/smoke.json";
 
+// mpirun's prefix (Debian's openmpi-bin: without it these tests fail, they never skip), with
+// threads that wait passively as the ranks share the cores.
+std::string mpirun(int ranks) {
+    return "env OMP_WAIT_POLICY=passive ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root "
+           "--oversubscribe -np " +
+           std::to_string(ranks) + " ";
+}
+
 json drops(const fs::path& dir) {
     const CommandResult r =
         run_command(bin + " query " + dir.string() + " friction-drops --format json");
@@ -298,15 +306,82 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
 }
 
 TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
-    if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
     const fs::path dir = *root / "mpi";
     fs::remove_all(dir);
-    const CommandResult r =
-        run_command("mpirun --allow-run-as-root --oversubscribe -np 2 " + bin + " run " + smoke +
-                    " --workdir " + dir.string() + " --threads-per-run 1");
+    const CommandResult r = run_command(mpirun(2) + bin + " run " + smoke + " --workdir " +
+                                        dir.string() + " --threads-per-run 1");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("1 MPI worker rank"), std::string::npos) << r.out;
     EXPECT_EQ(drops(dir), *baseline);
+}
+
+// --ranks-per-run 2 under mpirun -np 4: one group of two ranks, each of its runs spread over
+// both, and the rank left over running alone. The table is the one-process table.
+TEST_F(Campaign, MpiFarmWithRanksPerRunGivesTheOneProcessTable) {
+    const fs::path dir = *root / "mpi_groups";
+    fs::remove_all(dir);
+    const CommandResult r = run_command(mpirun(4) + bin + " run " + smoke + " --workdir " +
+                                        dir.string() + " --threads-per-run 1 --ranks-per-run 2");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("1 group(s) of 2 MPI ranks, each run spread over its group, and 1 "
+                         "rank(s) alone"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(drops(dir), *baseline);
+}
+
+// kill -9 of a rank that computes a run spread over its group: mpirun ends every rank, and a
+// resume gives the undisturbed table.
+TEST_F(Campaign, MpiFarmWithAKilledRankEndsMpirunAndAResumeFinishesIt) {
+    const fs::path dir = *root / "mpi_killed";
+    fs::remove_all(dir);
+    const std::string kill_a_worker =  // a `campaign` process of this folder that is not rank 0
+        "sleep 4; for p in $(pgrep -f -- '--workdir " + dir.string() +
+        "'); do "
+        "[ \"$(cat /proc/$p/comm)\" = campaign ] && [ \"$p\" != \"$(cat " +
+        dir.string() + "/.lock)\" ] && kill -9 $p && break; done";
+    const CommandResult r =
+        run_command("(" + kill_a_worker + ") & timeout 120 " + mpirun(4) + bin + " run " + smoke +
+                    " --workdir " + dir.string() +
+                    " --threads-per-run 1 --ranks-per-run 2; s=$?; wait; exit $s");
+    if (r.exit_code == 0) GTEST_SKIP() << "the study finished before the kill";
+    EXPECT_NE(r.exit_code, 124) << "mpirun hung after the kill: " << r.out;
+    resume_gives_the_baseline(dir);
+}
+
+// Bad input: spreading runs without mpirun, or over more ranks than mpirun gives the workers,
+// is one line and exit 2, said once; an error at the scheduler (a busy folder) ends every rank.
+TEST_F(Campaign, RanksPerRunWithoutEnoughRanksIsOneLineOfBadInput) {
+    CommandResult r = run_command(bin + " run " + smoke + " --workdir " +
+                                  (*root / "unused").string() + " --ranks-per-run 2");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("error: --ranks-per-run 2 spreads each run over MPI ranks: start the "
+                         "campaign under mpirun -np 3 or more"),
+              std::string::npos)
+        << r.out;
+    r = run_command(mpirun(2) + bin + " run " + smoke + " --workdir " +
+                    (*root / "unused").string() + " --ranks-per-run 2");
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("error: --ranks-per-run 2: mpirun -np 2 gives rank 0 to the scheduler "
+                         "and 1 rank(s) to the runs"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("error:"), r.out.rfind("error:")) << r.out;
+    EXPECT_FALSE(fs::exists(*root / "unused"));
+}
+
+TEST_F(Campaign, MpiFarmStopsEveryRankWhenTheSchedulerMeetsBadInput) {
+    const fs::path dir = *root / "busy_mpi";
+    fs::create_directories(dir);
+    const int fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const CommandResult r = run_command("timeout 60 " + mpirun(3) + bin + " run " + smoke +
+                                        " --workdir " + dir.string() + " --ranks-per-run 2");
+    ::close(fd);
+    EXPECT_NE(r.exit_code, 124) << "the workers were left waiting: " << r.out;
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("is being run by another process"), std::string::npos) << r.out;
 }
 
 // Extra checkpoints for the forks' catch-up change where a fork starts, not what it computes
@@ -504,12 +579,10 @@ TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
 // once and may end the ranks before rank 0 has recorded that: status then shows the run as
 // interrupted, not running, and the resume continues it all the same.)
 TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
-    if (run_command("command -v mpirun").exit_code != 0) GTEST_SKIP() << "no mpirun";
     const fs::path dir = *root / "stopped_mpi";
     fs::remove_all(dir);
-    run_command("timeout --preserve-status -s TERM 4 mpirun --allow-run-as-root --oversubscribe "
-                "-np 2 " +
-                bin + " run " + smoke + " --workdir " + dir.string() + " --threads-per-run 1");
+    run_command("timeout --preserve-status -s TERM 4 " + mpirun(2) + bin + " run " + smoke +
+                " --workdir " + dir.string() + " --threads-per-run 1");
     std::string st;
     for (int k = 0; k < 100; ++k) {  // until rank 0 has let go of the folder
         st = run_command(bin + " status " + dir.string()).out;
