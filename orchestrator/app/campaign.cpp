@@ -82,9 +82,9 @@ struct MachineOptions {
 // The campaign folder made ready for the scheduler, which alone holds it (its lock, for the life
 // of the process): the spec written, its runs in the database, finished stages verified.
 std::unique_ptr<db::Store> open_folder(const campaign::Spec& spec, const std::string& file,
-                                       const plan::Layout& layout) {
+                                       const plan::Layout& layout, int ranks_per_run) {
     // A scene the first run would refuse is bad input now, before the folder is set up.
-    plan::check_scenes_load(spec, std::cerr);
+    plan::check_scenes_load(spec, std::cerr, ranks_per_run);
     fs::create_directories(layout.dir);
     (void)lock_folder(layout);
     const std::string hash = canonical_hash(spec.canonical);
@@ -167,7 +167,7 @@ int run_or_resume(const std::string& file, std::string workdir, MachineOptions m
                           " or more (rank 0 schedules, the others run)");
     }
     try {  // the farm stops on an error too (MPI workers wait for their stop, threads are joined)
-        const auto store = open_folder(spec, file, layout);
+        const auto store = open_folder(spec, file, layout, m.ranks_per_run);
         if (!f) f = local_farm(spec, m);
         return conduct(spec, layout, *store, *f);
     } catch (...) {

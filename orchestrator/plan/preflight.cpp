@@ -1,6 +1,8 @@
 #include "plan/preflight.hpp"
 
 #include "core/errors.hpp"
+#include "domain/slabs.hpp"
+#include "domain/subdomain.hpp"
 #include "engine/simulation.hpp"
 #include "io/scene_loader.hpp"
 #include "plan/plan.hpp"
@@ -50,18 +52,31 @@ void check_servo_gains(const campaign::Spec& spec, double p, const Simulation& s
     }
 }
 
+// The layer of `sim` split into `ranks` slabs, as a run spread over them would be split.
+void check_slabs(const campaign::Spec& spec, const Simulation& sim, int ranks) {
+    if (ranks <= 1) return;
+    const auto x = sim.p.x.row(0);
+    try {
+        (void)domain::make_slabs(sim.box, x.minCoeff(), x.maxCoeff(), ranks, domain::halo_of(sim));
+    } catch (const ConfigError& e) {
+        throw ConfigError(spec.file + ": --ranks-per-run " + std::to_string(ranks) + ": " +
+                          e.what());
+    }
+}
+
 }  // namespace
 
-void check_scenes_load(const campaign::Spec& spec, std::ostream& log) {
+void check_scenes_load(const campaign::Spec& spec, std::ostream& log, int ranks_per_run) {
     bool warned = false;  // the same step and particles at every pressure: warn once
     std::int64_t particles = 0;
     for (const double p : spec.pressures_mpa) {
-        const LoadedScene loaded =
-            load_scene(consolidation_scene(spec, p), spec.file, spec.scene_folder);
+        LoadedScene loaded = load_scene(consolidation_scene(spec, p), spec.file, spec.scene_folder);
+        if (spec.skin > 0) loaded.sim.skin = spec.skin;  // --skin: every stage's (not built yet)
         const std::string warning = check_time_step(loaded.sim, loaded.dt_safety, spec.file);
         if (!warning.empty() && !warned) log << warning << "\n";
         warned = warned || !warning.empty();
         check_servo_gains(spec, p, loaded.sim);
+        check_slabs(spec, loaded.sim, ranks_per_run);
         particles = static_cast<std::int64_t>(loaded.sim.p.size());
     }
     const PlannedWork w = planned_work(spec, particles);

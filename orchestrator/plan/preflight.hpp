@@ -4,7 +4,9 @@
 // that the first run would refuse is refused at once, as bad input (ConfigError, exit 2), and not
 // as a failed run. A step past the pessimistic estimate that the guard accepts is warned on LOG.
 // Every reference's shear servo gain is checked against the servo's stability limit on the scene
-// (servo_gain_limit), and the planned work is logged (planned_work).
+// (servo_gain_limit), and the planned work is logged (planned_work). With runs spread over
+// `ranks_per_run` ranks (campaign run --ranks-per-run), a layer too short for that many slabs is
+// refused too, with the numbers.
 
 #include "campaign/spec.hpp"
 
@@ -17,7 +19,7 @@ struct Simulation;
 
 namespace gouge::plan {
 
-void check_scenes_load(const campaign::Spec& spec, std::ostream& log);
+void check_scenes_load(const campaign::Spec& spec, std::ostream& log, int ranks_per_run = 1);
 
 // The shear servo moves the driver's outer sheet by gain * e * dt a step, which changes the force
 // error e by k times that, k the stiffness tying the sheet to the rest (the bonds from its members

@@ -349,8 +349,9 @@ TEST_F(Campaign, MpiFarmWithAKilledRankEndsMpirunAndAResumeFinishesIt) {
     resume_gives_the_baseline(dir);
 }
 
-// Bad input: spreading runs without mpirun, or over more ranks than mpirun gives the workers,
-// is one line and exit 2, said once; an error at the scheduler (a busy folder) ends every rank.
+// Bad input: spreading runs without mpirun, over more ranks than mpirun gives the workers, or
+// over more slabs than the layer holds, is one line and exit 2, said once; an error at the
+// scheduler (a busy folder) ends every rank.
 TEST_F(Campaign, RanksPerRunWithoutEnoughRanksIsOneLineOfBadInput) {
     CommandResult r = run_command(bin + " run " + smoke + " --workdir " +
                                   (*root / "unused").string() + " --ranks-per-run 2");
@@ -366,6 +367,15 @@ TEST_F(Campaign, RanksPerRunWithoutEnoughRanksIsOneLineOfBadInput) {
                          "and 1 rank(s) to the runs"),
               std::string::npos)
         << r.out;
+    EXPECT_EQ(r.out.find("error:"), r.out.rfind("error:")) << r.out;
+    // The smoke layer, 12 L0 long, takes at most 5 slabs one cutoff wide: refused before any run.
+    r = run_command(mpirun(7) + bin + " run " + smoke + " --workdir " +
+                    (*root / "unused").string() + " --ranks-per-run 6");
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("--ranks-per-run 6: 6 ranks need slabs at least one halo wide"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("this layer takes at most 5 ranks"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("error:"), r.out.rfind("error:")) << r.out;
     EXPECT_FALSE(fs::exists(*root / "unused"));
 }
