@@ -127,17 +127,19 @@ class GroupPlacement final : public Placement {
 public:
     explicit GroupPlacement(MPI_Comm comm) : comm_(comm) {}
     void place(Simulation& sim) override {
-        agree_prepared("");
+        agree_prepared(false, "");
         sim = domain::spread(comm_, sim);
     }
-    void failed_before_placing(const std::string& error) override { agree_prepared(error); }
+    void failed_before_placing(const std::string& error) override {
+        agree_prepared(true, error.empty() ? "(an error without a message)" : error);
+    }
 
 private:
     // Whether every rank prepared the run; a rank that did not sends its error to the others.
-    void agree_prepared(const std::string& error) {
-        if (!domain::any_rank(comm_, !error.empty())) return;
+    void agree_prepared(bool failed, const std::string& error) {
+        if (!domain::any_rank(comm_, failed)) return;
         std::string lines = domain::lines_of_every_rank(comm_, error);
-        if (!error.empty()) return;  // this rank reports its own error
+        if (failed) return;  // this rank reports its own error
         for (char& c : lines)
             if (c == '\n') c = ' ';
         throw IoError("another rank of this run's group could not prepare it (group rank: its "

@@ -27,12 +27,13 @@ namespace {
 const std::string bin = std::string(GOUGE_BINARY_DIR) + "/bin/campaign";
 const std::string smoke = std::string(GOUGE_SOURCE_DIR) + "/campaigns/smoke.json";
 
-// mpirun's prefix (Debian's openmpi-bin: without it these tests fail, they never skip), with
-// threads that wait passively as the ranks share the cores.
-std::string mpirun(int ranks) {
+// `campaign run` of the smoke study in DIR under mpirun (Debian's openmpi-bin: without it these
+// tests fail, they never skip), with threads that wait passively as the ranks share the cores.
+std::string smoke_under_mpirun(int ranks, const fs::path& dir, const std::string& options) {
     return "env OMP_WAIT_POLICY=passive ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root "
            "--oversubscribe -np " +
-           std::to_string(ranks) + " ";
+           std::to_string(ranks) + " " + bin + " run " + smoke + " --workdir " + dir.string() +
+           " " + options;
 }
 
 json drops(const fs::path& dir) {
@@ -308,8 +309,7 @@ TEST_F(Campaign, ResumesAfterKillMinus9ToTheSameMeasures) {
 TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
     const fs::path dir = *root / "mpi";
     fs::remove_all(dir);
-    const CommandResult r = run_command(mpirun(2) + bin + " run " + smoke + " --workdir " +
-                                        dir.string() + " --threads-per-run 1");
+    const CommandResult r = run_command(smoke_under_mpirun(2, dir, "--threads-per-run 1"));
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("1 MPI worker rank"), std::string::npos) << r.out;
     EXPECT_EQ(drops(dir), *baseline);
@@ -320,8 +320,8 @@ TEST_F(Campaign, MpiFarmGivesTheSameMeasuresAsOneJob) {
 TEST_F(Campaign, MpiFarmWithRanksPerRunGivesTheOneProcessTable) {
     const fs::path dir = *root / "mpi_groups";
     fs::remove_all(dir);
-    const CommandResult r = run_command(mpirun(4) + bin + " run " + smoke + " --workdir " +
-                                        dir.string() + " --threads-per-run 1 --ranks-per-run 2");
+    const CommandResult r =
+        run_command(smoke_under_mpirun(4, dir, "--threads-per-run 1 --ranks-per-run 2"));
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("1 group(s) of 2 MPI ranks, each run spread over its group, and 1 "
                          "rank(s) alone"),
@@ -341,9 +341,9 @@ TEST_F(Campaign, MpiFarmWithAKilledRankEndsMpirunAndAResumeFinishesIt) {
         "[ \"$(cat /proc/$p/comm)\" = campaign ] && [ \"$p\" != \"$(cat " +
         dir.string() + "/.lock)\" ] && kill -9 $p && break; done";
     const CommandResult r =
-        run_command("(" + kill_a_worker + ") & timeout 120 " + mpirun(4) + bin + " run " + smoke +
-                    " --workdir " + dir.string() +
-                    " --threads-per-run 1 --ranks-per-run 2; s=$?; wait; exit $s");
+        run_command("(" + kill_a_worker + ") & timeout 120 " +
+                    smoke_under_mpirun(4, dir, "--threads-per-run 1 --ranks-per-run 2") +
+                    "; s=$?; wait; exit $s");
     if (r.exit_code == 0) GTEST_SKIP() << "the study finished before the kill";
     EXPECT_NE(r.exit_code, 124) << "mpirun hung after the kill: " << r.out;
     resume_gives_the_baseline(dir);
@@ -360,8 +360,7 @@ TEST_F(Campaign, RanksPerRunWithoutEnoughRanksIsOneLineOfBadInput) {
                          "campaign under mpirun -np 3 or more"),
               std::string::npos)
         << r.out;
-    r = run_command(mpirun(2) + bin + " run " + smoke + " --workdir " +
-                    (*root / "unused").string() + " --ranks-per-run 2");
+    r = run_command(smoke_under_mpirun(2, *root / "unused", "--ranks-per-run 2"));
     EXPECT_NE(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("error: --ranks-per-run 2: mpirun -np 2 gives rank 0 to the scheduler "
                          "and 1 rank(s) to the runs"),
@@ -369,8 +368,7 @@ TEST_F(Campaign, RanksPerRunWithoutEnoughRanksIsOneLineOfBadInput) {
         << r.out;
     EXPECT_EQ(r.out.find("error:"), r.out.rfind("error:")) << r.out;
     // The smoke layer, 12 L0 long, takes at most 5 slabs one cutoff wide: refused before any run.
-    r = run_command(mpirun(7) + bin + " run " + smoke + " --workdir " +
-                    (*root / "unused").string() + " --ranks-per-run 6");
+    r = run_command(smoke_under_mpirun(7, *root / "unused", "--ranks-per-run 6"));
     EXPECT_NE(r.exit_code, 0) << r.out;
     EXPECT_NE(r.out.find("--ranks-per-run 6: 6 ranks need slabs at least one halo wide"),
               std::string::npos)
@@ -386,8 +384,8 @@ TEST_F(Campaign, MpiFarmStopsEveryRankWhenTheSchedulerMeetsBadInput) {
     const int fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
     ASSERT_GE(fd, 0);
     ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
-    const CommandResult r = run_command("timeout 60 " + mpirun(3) + bin + " run " + smoke +
-                                        " --workdir " + dir.string() + " --ranks-per-run 2");
+    const CommandResult r =
+        run_command("timeout 60 " + smoke_under_mpirun(3, dir, "--ranks-per-run 2"));
     ::close(fd);
     EXPECT_NE(r.exit_code, 124) << "the workers were left waiting: " << r.out;
     EXPECT_NE(r.exit_code, 0) << r.out;
@@ -591,8 +589,8 @@ TEST_F(Campaign, AStopSignalEndsTheCampaignCleanlyAndAResumeFinishesIt) {
 TEST_F(Campaign, AStopSignalUnderMpirunStopsTheWorkersAndAResumeFinishesIt) {
     const fs::path dir = *root / "stopped_mpi";
     fs::remove_all(dir);
-    run_command("timeout --preserve-status -s TERM 4 " + mpirun(2) + bin + " run " + smoke +
-                " --workdir " + dir.string() + " --threads-per-run 1");
+    run_command("timeout --preserve-status -s TERM 4 " +
+                smoke_under_mpirun(2, dir, "--threads-per-run 1"));
     std::string st;
     for (int k = 0; k < 100; ++k) {  // until rank 0 has let go of the folder
         st = run_command(bin + " status " + dir.string()).out;
