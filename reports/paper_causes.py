@@ -115,7 +115,30 @@ def _mu_cell(r, lo, hi):
 
 # --- the regimes ---------------------------------------------------------------------------------
 
-def regime_cause(basis, velocity, cells):
+def choices_sentence(rows, paper_class):
+    """What one choice the paper leaves open, changed at the map's cells that decide, does to
+    the classes there (rows of the regime map's choices.csv, reports/regime_map_docs.py)."""
+    names = list(dict.fromkeys(r["choice"] for r in rows))
+    pressures = sorted({r["pressure_mpa"] for r in rows})
+    speeds = sorted({r["velocity"] for r in rows})
+    hits = [r for r in rows if r["class"] == paper_class]
+    moved = list(dict.fromkeys("%s (stick-slip %s)" % (r["choice"], r["boundary"])
+                               for r in rows if r["moved"]))
+    kept = [n for n in names if not [r for r in rows if r["choice"] == n and r["moved"]]]
+    text = ["With one choice the paper leaves open changed at the map's cells that decide "
+            "(σn = %s MPa, V = %s; %s), %d of their %d cells %s %s." % (
+                " and ".join("%g" % p for p in pressures), " and ".join("%g" % v for v in speeds),
+                ", ".join(names), len(hits), len(rows),
+                "is" if len(hits) == 1 else "are", paper_class)]
+    if kept:
+        text.append("The stick-slip boundary there stays %s with %s." % (
+            rows[0]["map_boundary"], ", ".join(kept)))
+    if moved:
+        text.append("It moves with %s." % ", ".join(moved))
+    return " ".join(text)
+
+
+def regime_cause(basis, velocity, cells, choices=None):
     p, paper_class = basis["pressure"], basis["paper_class"]
     study = [c for c in cells or [] if c.get("source", "this study") != "paper"]
     here = [c for c in study if _same(c["pressure_mpa"], p) and _same(c["velocity"], velocity)]
@@ -134,7 +157,7 @@ def regime_cause(basis, velocity, cells):
     same_v = sorted((x for x in study if _same(x["velocity"], velocity)),
                     key=lambda x: x["pressure_mpa"])
     classes = sorted({x["class"] for x in study})
-    return " ".join([
+    return " ".join(part for part in [
         "%s: no cell of the regime map is %s at V = %g." % (NOT_REPRODUCED, paper_class, velocity)
         if not [x for x in same_v if x["class"] == paper_class] else NOT_REPRODUCED + ".",
         cell,
@@ -145,7 +168,24 @@ def regime_cause(basis, velocity, cells):
             max(x["pressure_mpa"] for x in study), min(x["velocity"] for x in study),
             max(x["velocity"] for x in study), ", ".join(
                 "%d %s" % (sum(x["class"] == k for x in study), k) for k in classes)),
-        "([the map](../regime-map/README.md))"])
+        choices_sentence(choices, paper_class) if choices else "",
+        "([the map](../regime-map/README.md))"] if part)
+
+
+def read_regime_choices(path):
+    """The rows of a regime map's choices.csv (reports/regime_map_docs.py) as dicts; ValueError
+    when a column the causes read is missing."""
+    columns = ("choice", "pressure_mpa", "velocity", "class", "map_boundary", "boundary", "moved")
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        missing = [k for k in columns if k not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError("no column %s" % ", ".join(missing))
+        rows = [dict(r) for r in reader]
+    for r in rows:
+        r["pressure_mpa"], r["velocity"] = float(r["pressure_mpa"]), float(r["velocity"])
+        r["moved"] = r["moved"] in ("1", "true", "True")
+    return rows
 
 
 def read_regime_cells(path):
@@ -294,8 +334,9 @@ def clock_cause(basis):
 
 # --- all -----------------------------------------------------------------------------------------
 
-def causes(items, readings, regime_cells=None, velocity=0.004):
-    """{topic: cause} for every statement whose verdict is "differs"."""
+def causes(items, readings, regime_cells=None, velocity=0.004, regime_choices=None):
+    """{topic: cause} for every statement whose verdict is "differs". `regime_choices`: the rows
+    of the regime map's choices.csv, if it has one."""
     out = {}
     for s in items:
         if s["verdict"] != "differs":
@@ -306,7 +347,7 @@ def causes(items, readings, regime_cells=None, velocity=0.004):
         if kind == "mu_level":
             text = mu_cause(basis, readings, velocity)
         elif kind == "regime":
-            text = regime_cause(basis, velocity, regime_cells)
+            text = regime_cause(basis, velocity, regime_cells, regime_choices)
         elif kind == "energy_threshold":
             text = threshold_cause(basis, readings)
         elif kind == "exponent":

@@ -28,7 +28,8 @@ import numpy as np  # noqa: E402
 
 from reports import make_report  # noqa: E402
 from reports.campaign_data import MPA_TO_MODEL, BadInput, Campaign  # noqa: E402
-from reports.paper_causes import causes, exponent_agrees, read_regime_cells, rs_agrees  # noqa: E402
+from reports.paper_causes import (causes, exponent_agrees, read_regime_cells,  # noqa: E402
+                                  read_regime_choices, rs_agrees)
 from reports.paper_readings import readings_section  # noqa: E402
 from reports.regime import layer_jump  # noqa: E402
 from gouge import binary  # noqa: E402  (campaign_data put the package on the path)
@@ -471,6 +472,11 @@ def publish(folder, outdir, log=None, note_file=None, regime_map=None):
         cells = read_regime_cells(regime_map) if regime_map else None
     except (OSError, ValueError) as e:
         raise BadInput("%s: not a regime_map.csv of `campaign report` (%s)" % (regime_map, e))
+    beside = os.path.join(os.path.dirname(regime_map), "choices.csv") if regime_map else ""
+    try:
+        choices = read_regime_choices(beside) if os.path.isfile(beside) else None
+    except (OSError, ValueError) as e:
+        raise BadInput("%s: not a choices.csv of reports/regime_map_docs.py (%s)" % (beside, e))
     note = ""
     if note_file:
         try:
@@ -491,7 +497,7 @@ def publish(folder, outdir, log=None, note_file=None, regime_map=None):
         sys.stderr.write("paper_study.py: no readings: %s\n" % f)
     shear = _spec(c).get("shear", {})
     velocity = (shear.get("velocities") or [shear.get("velocity", 0.004)])[0]
-    why = causes(items, readings, cells, velocity)
+    why = causes(items, readings, cells, velocity, choices)
     for s in items:
         s["cause"] = why.get(s["topic"])
     summary["study"] = dict(study, statements=items, readings=readings)
@@ -514,7 +520,7 @@ def main(argv=None):
                     "load), set at the end of the page")
     ap.add_argument("--regime-map", help="a regime map's regime_map.csv (`campaign report` of a "
                     "regime-map study, e.g. docs/regime-map/regime_map.csv): its cells are the "
-                    "evidence for the regime statements")
+                    "evidence for the regime statements, with its choices.csv where one is beside it")
     a = ap.parse_args(argv)
     try:
         summary, unexpected = publish(a.dir, a.out, a.log, a.note, a.regime_map)

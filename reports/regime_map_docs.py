@@ -1,19 +1,21 @@
 """The regime map's page data from several studies of references only: the reduced grid (in
 parts, as campaign folders or as regime_map.csv files written before), the repeats of its
-borderline cells with other packings, and the paper-size cells that decide.
+borderline cells with other packings, the paper-size cells that decide, and the same cells
+with one choice the paper leaves open changed.
 
     python3 reports/regime_map_docs.py --out docs/regime-map \\
         --grid docs/regime-map/regime_map.csv --grid runs/regime_map_reduced_slow \\
         --repeat 2=runs/seed2_high --repeat 3=runs/seed3_high ... \\
-        --paper-size runs/regime_map_paper_fast
+        --paper-size runs/regime_map_paper_fast --choice gouge3=runs/choice_gouge3 ...
 
 Writes into --out: regime_map.csv (the reduced grid's cells, seed 1, as `campaign report`
 writes them: what reports/paper_causes.py reads), repeats.csv (the repeats' cells, a `source`
 column naming the packing), three_packings.csv (each repeated cell: its class per packing and
 the class read from the three by the rule of docs/regime-map/README.md),
-regime_map_paper_size.csv, regime_map.png/.svg (the reduced grid, repeated cells in their
-three-packing class) and regime_map_paper_size.png/.svg; prints the Markdown tables of the
-page. The classes are the C++ measure's (`campaign query DIR regimes`); nothing is
+regime_map_paper_size.csv, choices.csv (each choice's cells beside the map's class there, and
+where the stick-slip boundary lies at each speed with and without the choice),
+regime_map.png/.svg (the reduced grid, repeated cells in their three-packing class) and
+regime_map_paper_size.png/.svg; prints the Markdown tables of the page. The classes are the C++ measure's (`campaign query DIR regimes`); nothing is
 reclassified here.
 """
 import argparse
@@ -89,6 +91,87 @@ def write_csv(path, rows, columns):
             w.writerow(r)
 
 
+def boundary(cells):
+    """Where stick-slip begins along σn among cells of one speed: (the highest σn below it, the
+    lowest σn from which every cell stick-slips), None for an open side; and whether a cell
+    below it stick-slips too (the classes are then not ordered by σn)."""
+    ordered = sorted(cells, key=lambda c: c["pressure_mpa"])
+    first = len(ordered)
+    while first > 0 and ordered[first - 1]["class"] == "stick-slip":
+        first -= 1
+    below = ordered[first - 1]["pressure_mpa"] if first > 0 else None
+    above = ordered[first]["pressure_mpa"] if first < len(ordered) else None
+    ordered_by_sigma = all(c["class"] != "stick-slip" for c in ordered[:first])
+    return below, above, ordered_by_sigma
+
+
+def describe_boundary(b):
+    below, above, ordered_by_sigma = b
+    if above is None:
+        text = "above %g MPa" % below
+    elif below is None:
+        text = "at or below %g MPa" % above
+    else:
+        text = "between %g and %g MPa" % (below, above)
+    return text if ordered_by_sigma else text + " (a stick-slip cell below it)"
+
+
+def compare_choices(choices, mapped):
+    """Per choice and speed: its cells beside the map's (`mapped`: key -> the map's cell, in
+    its three-packing class where repeated) and the boundary with and without the choice over
+    the same pressures. Rows for choices.csv."""
+    rows = []
+    for name, cells in choices:
+        for v in sorted({c["velocity"] for c in cells}):
+            mine = [c for c in cells if c["velocity"] == v]
+            theirs = [mapped[key(c)] for c in mine if key(c) in mapped]
+            if len(theirs) < len(mine):
+                sys.exit("regime_map_docs: choice %s has a cell the map lacks" % name)
+            was, now = boundary(theirs), boundary(mine)
+            for c, m in zip(mine, theirs):
+                rows.append(dict(for_csv(c), choice=name, map_class=m["class"],
+                                 mu_spread=c["mu_p95"] - c["mu_p5"],
+                                 map_boundary=describe_boundary(was),
+                                 boundary=describe_boundary(now),
+                                 moved=int(was[:2] != now[:2])))
+    return rows
+
+
+CHOICE_COLUMNS = ["choice", "pressure_mpa", "velocity", "class", "map_class", "slips",
+                  "slip_rate", "slip_rate_se", "k_jump", "k_jump_log_se", "mu_spread",
+                  "mu_spread_se", "sigma_p5_mpa", "sigma_p95_mpa", "borderline",
+                  "borderline_rules", "map_boundary", "boundary", "moved"]
+
+
+def choice_cell(r):
+    k = "%.0f×" % r["k_jump"] if r["k_jump"] == r["k_jump"] else "no slip"
+    ring = " ringed: %s" % r["borderline_rules"].replace(",", ", ") if r["borderline"] else ""
+    return "%s (%d; %s; spread %.3f)%s" % (r["class"], r["slips"], k, r["mu_spread"], ring)
+
+
+def markdown_choices(rows):
+    """The choices' table: per speed, the map's classes over the same cells, then each choice's
+    cells (class; slips; median K jump; μ's p5–p95 spread) and where stick-slip begins."""
+    pressures = sorted({r["pressure_mpa"] for r in rows})
+    lines = ["| choice | V | " + " | ".join("σn = %g MPa" % p for p in pressures) +
+             " | stick-slip |", "| --- | --- |" + " --- |" * (len(pressures) + 1)]
+    groups = collections.OrderedDict()
+    for r in rows:
+        groups.setdefault(r["velocity"], collections.OrderedDict()).setdefault(
+            r["choice"], {})[r["pressure_mpa"]] = r
+    for v, by_choice in groups.items():
+        first = next(iter(next(iter(by_choice.values())).values()))
+        mapped = {p: r["map_class"] for c in by_choice.values() for p, r in c.items()}
+        lines.append("| the map | %g | %s | %s |" % (v, " | ".join(
+            mapped.get(p, "—") for p in pressures), first["map_boundary"]))
+        for name, by_p in by_choice.items():
+            cells = [choice_cell(by_p[p]) if p in by_p else "—" for p in pressures]
+            one = next(iter(by_p.values()))
+            where = one["boundary"] + (", moved" if one["moved"] else ", as on the map")
+            lines.append("| %s | %g | %s | %s |" % (name, v, " | ".join(cells), where))
+    return "\n".join(lines) + "\n"
+
+
 def markdown_grid(cells, speeds, title):
     by = {key(c): c for c in cells}
     pressures = sorted({c["pressure_mpa"] for c in cells}, reverse=True)
@@ -109,7 +192,7 @@ def markdown_grid(cells, speeds, title):
     return "%s\n\n%s\n" % (title, "\n".join(lines))
 
 
-def main(argv=None):
+def parse_args(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, help="folder for the page's files")
     ap.add_argument("--grid", action="append", default=[], help="the reduced grid (seed 1): a "
@@ -117,27 +200,41 @@ def main(argv=None):
     ap.add_argument("--repeat", action="append", default=[], metavar="SEED=DIR",
                     help="a repeat of borderline cells with packing SEED; repeatable")
     ap.add_argument("--paper-size", action="append", default=[], help="paper-size cells")
+    ap.add_argument("--choice", action="append", default=[], metavar="NAME=DIR",
+                    help="the map's cells with one choice changed; repeatable")
     ap.add_argument("--campaign", default="build/bin/campaign", help="the campaign program")
-    a = ap.parse_args(argv)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    return ap.parse_args(argv)
 
-    grid = {}
-    for src in a.grid:
-        for c in cells_of(src, a.campaign):
-            grid[key(c)] = c
+
+def named_sources(specs, what):
+    """NAME=DIR arguments as (NAME, DIR) pairs."""
+    pairs = []
+    for spec in specs:
+        name, _, folder = spec.partition("=")
+        if not name or not folder:
+            sys.exit("regime_map_docs: --%s %r: expected NAME=DIR" % (what, spec))
+        pairs.append((name, folder))
+    return pairs
+
+
+def load(a):
+    """The grid (key -> cell), the repeats (key -> seed -> cell), the paper-size cells and the
+    choices ((name, cells) in the order given)."""
+    grid = {key(c): c for src in a.grid for c in cells_of(src, a.campaign)}
     repeats = collections.defaultdict(dict)
-    for spec in a.repeat:
-        seed, _, folder = spec.partition("=")
+    for seed, folder in named_sources(a.repeat, "repeat"):
         for c in cells_of(folder, a.campaign):
             c["source"] = "seed %s" % seed
             repeats[key(c)][seed] = c
-    paper = []
-    for src in a.paper_size:
-        for c in cells_of(src, a.campaign):
-            paper.append(c)
+    paper = [c for src in a.paper_size for c in cells_of(src, a.campaign)]
+    choices = [(name, cells_of(folder, a.campaign))
+               for name, folder in named_sources(a.choice, "choice")]
+    return grid, repeats, paper, choices
 
+
+def combine(grid, repeats):
+    """The grid's cells with each repeated cell in its three-packing class, and the table of
+    the repeated cells' classes per packing."""
     combined, table = [], []
     for k, c in sorted(grid.items()):
         m = dict(c)
@@ -151,6 +248,29 @@ def main(argv=None):
                           **{"seed_%s" % s: others[s]["class"] for s in sorted(others)},
                           "class": m["class"], "still_borderline": int(m["borderline"])})
         combined.append(m)
+    return combined, table
+
+
+def draw_maps(out, combined, paper):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rings = {"regime_map": "split 2 to 1 over 3 packings, or borderline (%d)",
+             "regime_map_paper_size": "borderline (%d)"}
+    for cells, name in ((combined, "regime_map"), (paper, "regime_map_paper_size")):
+        if not cells:
+            continue
+        fig, _ = regime_map.draw(cells, plt, rings[name])
+        for ext in ("png", "svg"):
+            fig.savefig(os.path.join(out, "%s.%s" % (name, ext)), dpi=110)
+        plt.close(fig)
+
+
+def main(argv=None):
+    a = parse_args(argv)
+    grid, repeats, paper, choices = load(a)
+    combined, table = combine(grid, repeats)
+    choice_rows = compare_choices(choices, {key(c): c for c in combined})
 
     os.makedirs(a.out, exist_ok=True)
     for cells, name in ((list(grid.values()), "regime_map.csv"),
@@ -160,24 +280,22 @@ def main(argv=None):
                 f.write(regime_map.table_csv([for_csv(c) for c in cells]))
     write_csv(os.path.join(a.out, "repeats.csv"),
               [for_csv(c) for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
+    if choice_rows:
+        write_csv(os.path.join(a.out, "choices.csv"), choice_rows, CHOICE_COLUMNS)
     seeds = sorted({s for r in repeats.values() for s in r})
     write_csv(os.path.join(a.out, "three_packings.csv"), table,
               ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +
               ["class", "still_borderline"])
-    rings = {"regime_map": "split 2 to 1 over 3 packings, or borderline (%d)",
-             "regime_map_paper_size": "borderline (%d)"}
-    for cells, name in ((combined, "regime_map"), (paper, "regime_map_paper_size")):
-        if not cells:
-            continue
-        fig, _ = regime_map.draw(cells, plt, rings[name])
-        for ext in ("png", "svg"):
-            fig.savefig(os.path.join(a.out, "%s.%s" % (name, ext)), dpi=110)
-        plt.close(fig)
+    draw_maps(a.out, combined, paper)
+
     speeds = sorted({c["velocity"] for c in combined})
     print(markdown_grid(combined, speeds, "Reduced grid (repeated cells in their three-packing "
                                           "class):"))
     if paper:
         print(markdown_grid(paper, sorted({c["velocity"] for c in paper}), "Paper size:"))
+    if choice_rows:
+        print("One choice changed, beside the map:\n")
+        print(markdown_choices(choice_rows))
     for r in table:
         print(r)
 

@@ -306,6 +306,31 @@ class Causes(unittest.TestCase):
         text = cause(differs("regime at 40 MPa", **stick))
         self.assertIn("no regime map with a cell at 40 MPa", text)
 
+    def test_regime_cause_says_what_the_choices_do_at_the_cells_that_decide(self):
+        cells = [{"source": "this study", "pressure_mpa": p, "velocity": 0.004, "class": c,
+                  "slips": 20, "drive_distance": 0.25, "k_jump": 50.0, "borderline": False}
+                 for p, c in ((4.0, "transitional"), (10.0, "transitional"),
+                              (20.0, "stick-slip"))]
+
+        def row(name, p, cls, boundary):
+            return {"choice": name, "pressure_mpa": p, "velocity": 0.004, "class": cls,
+                    "map_boundary": "between 10 and 20 MPa", "boundary": boundary,
+                    "moved": boundary != "between 10 and 20 MPa"}
+        choices = [row("damped", 10.0, "transitional", "between 10 and 20 MPa"),
+                   row("damped", 20.0, "stick-slip", "between 10 and 20 MPa"),
+                   row("thin", 10.0, "stick-slip", "at or below 10 MPa"),
+                   row("thin", 20.0, "stick-slip", "at or below 10 MPa")]
+        steady = dict(kind="regime", pressure=4.0, paper_class="steady sliding")
+        why = paper_causes.causes([differs("regime at 4 MPa", **steady)],
+                                  {"mu": [], "rs": [], "energy": []}, cells, 0.004, choices)
+        text = why["regime at 4 MPa"]
+        self.assertIn("changed at the map's cells that decide (σn = 10 and 20 MPa, V = 0.004; "
+                      "damped, thin), 0 of their 4 cells are steady sliding.", text)
+        self.assertIn("stays between 10 and 20 MPa with damped.", text)
+        self.assertIn("It moves with thin (stick-slip at or below 10 MPa).", text)
+        self.assertNotIn("  ", text)
+        self.assertTrue(text.endswith("([the map](../regime-map/README.md))"), text)
+
     def test_clock_cause_compares_the_medians_with_the_floor(self):
         basis = dict(kind="clock_advance", pressure=40.0, floor=0.074,
                      medians=[[2e-6, 0.08], [6e-6, 0.042]])
@@ -323,15 +348,18 @@ class Causes(unittest.TestCase):
                                   {"mu": [], "rs": [], "energy": []})
         self.assertEqual(why, {})
 
-    def test_a_regime_map_without_its_columns_is_refused(self):
-        with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
-            f.write("pressure_mpa,velocity\n4,0.004\n")
-        try:
-            with self.assertRaises(ValueError) as e:
-                paper_causes.read_regime_cells(f.name)
-            self.assertIn("class", str(e.exception))
-        finally:
-            os.unlink(f.name)
+    def test_a_regime_map_or_its_choices_without_their_columns_are_refused(self):
+        for read, text in ((paper_causes.read_regime_cells, "pressure_mpa,velocity\n4,0.004\n"),
+                           (paper_causes.read_regime_choices,
+                            "choice,pressure_mpa,velocity\ngouge3,10,0.004\n")):
+            with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+                f.write(text)
+            try:
+                with self.assertRaises(ValueError) as e:
+                    read(f.name)
+                self.assertIn("class", str(e.exception))
+            finally:
+                os.unlink(f.name)
 
 
 class Readings(unittest.TestCase):

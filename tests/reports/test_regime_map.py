@@ -144,6 +144,43 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
         self.assertEqual(three_packings(["stick-slip", "steady sliding", "transitional"]),
                          ("transitional", True))
 
+    def test_the_boundary_is_where_every_higher_cell_stick_slips(self):
+        from reports.regime_map_docs import boundary, describe_boundary
+
+        def cells(*classes):
+            return [{"pressure_mpa": p, "class": c} for p, c in zip((4.0, 10.0, 20.0), classes)]
+        self.assertEqual(boundary(cells("transitional", "transitional", "stick-slip")),
+                         (10.0, 20.0, True))
+        self.assertEqual(boundary(cells("stick-slip", "stick-slip", "stick-slip")),
+                         (None, 4.0, True))
+        self.assertEqual(boundary(cells("transitional", "steady sliding", "transitional")),
+                         (20.0, None, True))
+        self.assertEqual(boundary(cells("stick-slip", "transitional", "stick-slip")),
+                         (10.0, 20.0, False))
+        self.assertEqual(describe_boundary((10.0, 20.0, True)), "between 10 and 20 MPa")
+        self.assertEqual(describe_boundary((None, 4.0, True)), "at or below 4 MPa")
+        self.assertEqual(describe_boundary((20.0, None, True)), "above 20 MPa")
+
+    def test_a_choice_that_turns_the_lower_cell_to_stick_slip_moves_the_boundary(self):
+        from reports.regime_map_docs import compare_choices
+
+        def cell(p, cls):
+            return {"pressure_mpa": p, "velocity": 0.004, "class": cls, "slips": 4.0,
+                    "borderline": False, "mu_p5": 0.40, "mu_p95": 0.43}
+        mapped = {(10.0, 0.004): cell(10.0, "transitional"), (20.0, 0.004): cell(20.0, "stick-slip")}
+        same = [cell(10.0, "transitional"), cell(20.0, "stick-slip")]
+        lower = [cell(10.0, "stick-slip"), cell(20.0, "stick-slip")]
+        rows = compare_choices([("same", same), ("lower", lower)], mapped)
+        by = {(r["choice"], r["pressure_mpa"]): r for r in rows}
+        self.assertEqual(by[("same", 10.0)]["moved"], 0)
+        self.assertEqual(by[("lower", 10.0)]["moved"], 1)
+        self.assertEqual(by[("lower", 10.0)]["boundary"], "at or below 10 MPa")
+        self.assertEqual(by[("lower", 10.0)]["map_boundary"], "between 10 and 20 MPa")
+        self.assertEqual(by[("lower", 10.0)]["map_class"], "transitional")
+        self.assertAlmostEqual(by[("same", 20.0)]["mu_spread"], 0.03)
+        with self.assertRaises(SystemExit):
+            compare_choices([("off the map", [cell(80.0, "stick-slip")])], mapped)
+
     def test_the_page_files_hold_every_source_and_the_repeats_table(self):
         from reports import regime_map
         from reports.regime_map_docs import main as page
@@ -162,9 +199,11 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             seed2 = cells_csv("seed2.csv", [(40.0, 0.004, "transitional", 0)])
             seed3 = cells_csv("seed3.csv", [(40.0, 0.004, "transitional", 0)])
             paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 0)])
+            damped = cells_csv("damped.csv", [(4.0, 0.004, "stick-slip", 0),
+                                              (40.0, 0.004, "stick-slip", 0)])
             out = os.path.join(tmp, "out")
             page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
-                  "3=" + seed3, "--paper-size", paper])
+                  "3=" + seed3, "--paper-size", paper, "--choice", "damped=" + damped])
             def rows(name):
                 with open(os.path.join(out, name)) as f:
                     return list(csv.DictReader(f))
@@ -180,6 +219,12 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             self.assertEqual(len(table), 1)
             self.assertEqual((table[0]["seed_1"], table[0]["class"], table[0]["still_borderline"]),
                              ("stick-slip", "transitional", "1"))
+            choice = {float(r["pressure_mpa"]): r for r in rows("choices.csv")}
+            # the map's 40 MPa cell is transitional by its three packings, 4 MPa steady sliding
+            self.assertEqual((choice[4.0]["map_class"], choice[40.0]["map_class"]),
+                             ("steady sliding", "transitional"))
+            self.assertEqual((choice[4.0]["map_boundary"], choice[4.0]["boundary"],
+                              choice[4.0]["moved"]), ("above 40 MPa", "at or below 4 MPa", "1"))
             for name in ("regime_map.png", "regime_map_paper_size.png"):
                 self.assertTrue(os.path.getsize(os.path.join(out, name)) > 1000, name)
         finally:
