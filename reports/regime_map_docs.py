@@ -201,7 +201,8 @@ def parse_args(argv):
                     help="a repeat of borderline cells with packing SEED; repeatable")
     ap.add_argument("--paper-size", action="append", default=[], help="paper-size cells")
     ap.add_argument("--choice", action="append", default=[], metavar="NAME=DIR",
-                    help="the map's cells with one choice changed; repeatable")
+                    help="the map's cells with one choice changed; repeatable (one NAME in "
+                    "several folders makes one set of cells)")
     ap.add_argument("--campaign", default="build/bin/campaign", help="the campaign program")
     return ap.parse_args(argv)
 
@@ -227,9 +228,10 @@ def load(a):
             c["source"] = "seed %s" % seed
             repeats[key(c)][seed] = c
     paper = [c for src in a.paper_size for c in cells_of(src, a.campaign)]
-    choices = [(name, cells_of(folder, a.campaign))
-               for name, folder in named_sources(a.choice, "choice")]
-    return grid, repeats, paper, choices
+    choices = collections.OrderedDict()  # a choice may come in several folders
+    for name, folder in named_sources(a.choice, "choice"):
+        choices.setdefault(name, []).extend(cells_of(folder, a.campaign))
+    return grid, repeats, paper, list(choices.items())
 
 
 def combine(grid, repeats):

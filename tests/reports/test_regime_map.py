@@ -199,11 +199,12 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             seed2 = cells_csv("seed2.csv", [(40.0, 0.004, "transitional", 0)])
             seed3 = cells_csv("seed3.csv", [(40.0, 0.004, "transitional", 0)])
             paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 0)])
-            damped = cells_csv("damped.csv", [(4.0, 0.004, "stick-slip", 0),
-                                              (40.0, 0.004, "stick-slip", 0)])
+            damped = cells_csv("damped.csv", [(4.0, 0.004, "stick-slip", 0)])
+            damped_40 = cells_csv("damped_40.csv", [(40.0, 0.004, "stick-slip", 0)])
             out = os.path.join(tmp, "out")
             page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
-                  "3=" + seed3, "--paper-size", paper, "--choice", "damped=" + damped])
+                  "3=" + seed3, "--paper-size", paper, "--choice", "damped=" + damped, "--choice",
+                  "damped=" + damped_40])  # one choice in two folders
             def rows(name):
                 with open(os.path.join(out, name)) as f:
                     return list(csv.DictReader(f))
