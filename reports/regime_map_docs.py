@@ -140,13 +140,15 @@ def compare_choices(choices, mapped):
 CHOICE_COLUMNS = ["choice", "pressure_mpa", "velocity", "class", "map_class", "slips",
                   "slip_rate", "slip_rate_se", "k_jump", "k_jump_log_se", "mu_spread",
                   "mu_spread_se", "sigma_p5_mpa", "sigma_p95_mpa", "borderline",
-                  "borderline_rules", "map_boundary", "boundary", "moved"]
+                  "borderline_rules", "packings", "map_boundary", "boundary", "moved"]
 
 
 def choice_cell(r):
     k = "%.0f×" % r["k_jump"] if r["k_jump"] == r["k_jump"] else "no slip"
     ring = " ringed: %s" % r["borderline_rules"].replace(",", ", ") if r["borderline"] else ""
-    return "%s (%d; %s; spread %.3f)%s" % (r["class"], r["slips"], k, r["mu_spread"], ring)
+    seeds = " (packings: %s)" % r["packings"] if r.get("packings") else ""
+    return "%s%s (%d; %s; spread %.3f)%s" % (r["class"], seeds, r["slips"], k, r["mu_spread"],
+                                             ring)
 
 
 def markdown_choices(rows):
@@ -203,6 +205,8 @@ def parse_args(argv):
     ap.add_argument("--choice", action="append", default=[], metavar="NAME=DIR",
                     help="the map's cells with one choice changed; repeatable (one NAME in "
                     "several folders makes one set of cells)")
+    ap.add_argument("--choice-repeat", action="append", default=[], metavar="NAME:SEED=DIR",
+                    help="a choice's borderline cells with packing SEED; repeatable")
     ap.add_argument("--campaign", default="build/bin/campaign", help="the campaign program")
     return ap.parse_args(argv)
 
@@ -219,8 +223,9 @@ def named_sources(specs, what):
 
 
 def load(a):
-    """The grid (key -> cell), the repeats (key -> seed -> cell), the paper-size cells and the
-    choices ((name, cells) in the order given)."""
+    """The grid (key -> cell), the repeats (key -> seed -> cell), the paper-size cells, the
+    choices ((name, cells) in the order given, a cell repeated with other packings in its
+    three-packing class) and the choices' repeated cells."""
     grid = {key(c): c for src in a.grid for c in cells_of(src, a.campaign)}
     repeats = collections.defaultdict(dict)
     for seed, folder in named_sources(a.repeat, "repeat"):
@@ -231,7 +236,21 @@ def load(a):
     choices = collections.OrderedDict()  # a choice may come in several folders
     for name, folder in named_sources(a.choice, "choice"):
         choices.setdefault(name, []).extend(cells_of(folder, a.campaign))
-    return grid, repeats, paper, list(choices.items())
+    choice_repeats = collections.defaultdict(lambda: collections.defaultdict(dict))
+    for spec, folder in named_sources(a.choice_repeat, "choice-repeat"):
+        name, _, seed = spec.partition(":")
+        if name not in choices or not seed:
+            sys.exit("regime_map_docs: --choice-repeat %s: expected NAME:SEED=DIR with NAME "
+                     "a --choice" % spec)
+        for c in cells_of(folder, a.campaign):
+            c["source"], c["choice"] = "seed %s" % seed, name
+            choice_repeats[name][key(c)][seed] = c
+    # each choice's cells, repeated ones in their three-packing class
+    choices = [(name, combine({key(c): c for c in cells}, choice_repeats.get(name, {}))[0])
+               for name, cells in choices.items()]
+    repeated = [c for r in choice_repeats.values() for by_seed in r.values()
+                for c in by_seed.values()]
+    return grid, repeats, paper, choices, repeated
 
 
 def combine(grid, repeats):
@@ -245,6 +264,7 @@ def combine(grid, repeats):
             classes = [c["class"]] + [others[s]["class"] for s in sorted(others)]
             m["class"], m["borderline"] = three_packings(classes)
             m["borderline_rules"] = "packings" if m["borderline"] else ""
+            m["packings"] = " / ".join(classes)
             table.append({"pressure_mpa": c["pressure_mpa"], "velocity": c["velocity"],
                           "seed_1": c["class"],
                           **{"seed_%s" % s: others[s]["class"] for s in sorted(others)},
@@ -270,7 +290,7 @@ def draw_maps(out, combined, paper):
 
 def main(argv=None):
     a = parse_args(argv)
-    grid, repeats, paper, choices = load(a)
+    grid, repeats, paper, choices, choice_repeats = load(a)
     combined, table = combine(grid, repeats)
     choice_rows = compare_choices(choices, {key(c): c for c in combined})
 
@@ -284,6 +304,9 @@ def main(argv=None):
               [for_csv(c) for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
     if choice_rows:
         write_csv(os.path.join(a.out, "choices.csv"), choice_rows, CHOICE_COLUMNS)
+    if choice_repeats:
+        write_csv(os.path.join(a.out, "choice_repeats.csv"), [for_csv(c) for c in choice_repeats],
+                  ["choice"] + regime_map.CSV_COLUMNS)
     seeds = sorted({s for r in repeats.values() for s in r})
     write_csv(os.path.join(a.out, "three_packings.csv"), table,
               ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +

@@ -201,10 +201,14 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 0)])
             damped = cells_csv("damped.csv", [(4.0, 0.004, "stick-slip", 0)])
             damped_40 = cells_csv("damped_40.csv", [(40.0, 0.004, "stick-slip", 0)])
+            damped_4_seed2 = cells_csv("damped_4_seed2.csv", [(4.0, 0.004, "transitional", 0)])
+            damped_4_seed3 = cells_csv("damped_4_seed3.csv", [(4.0, 0.004, "transitional", 0)])
             out = os.path.join(tmp, "out")
             page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
                   "3=" + seed3, "--paper-size", paper, "--choice", "damped=" + damped, "--choice",
-                  "damped=" + damped_40])  # one choice in two folders
+                  "damped=" + damped_40,  # one choice in two folders
+                  "--choice-repeat", "damped:2=" + damped_4_seed2,
+                  "--choice-repeat", "damped:3=" + damped_4_seed3])
             def rows(name):
                 with open(os.path.join(out, name)) as f:
                     return list(csv.DictReader(f))
@@ -224,8 +228,16 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             # the map's 40 MPa cell is transitional by its three packings, 4 MPa steady sliding
             self.assertEqual((choice[4.0]["map_class"], choice[40.0]["map_class"]),
                              ("steady sliding", "transitional"))
+            # the choice's 4 MPa cell is transitional by its three packings (2 to 1)
+            self.assertEqual((choice[4.0]["class"], choice[4.0]["borderline"],
+                              choice[4.0]["packings"]),
+                             ("transitional", "1", "stick-slip / transitional / transitional"))
             self.assertEqual((choice[4.0]["map_boundary"], choice[4.0]["boundary"],
-                              choice[4.0]["moved"]), ("above 40 MPa", "at or below 4 MPa", "1"))
+                              choice[4.0]["moved"]), ("above 40 MPa", "between 4 and 40 MPa", "1"))
+            self.assertEqual(sorted(r["source"] for r in rows("choice_repeats.csv")),
+                             ["seed 2", "seed 3"])
+            with self.assertRaises(SystemExit):
+                page(["--out", out, "--grid", grid, "--choice-repeat", "undamped:2=" + seed2])
             for name in ("regime_map.png", "regime_map_paper_size.png"):
                 self.assertTrue(os.path.getsize(os.path.join(out, name)) > 1000, name)
         finally:
