@@ -43,6 +43,8 @@ struct Shear {
 struct VibrationSpec {
     double frequency = 1000.0, tau = 0.01, duration = 0.02;
     double fork_lead = 0.1;  // fork at t' - fork_lead (the drive is < 1e-8 A there)
+    // Where the runs of vibration time t' fork from the reference: the fork point's time.
+    double fork_time(double t_prime) const { return t_prime - fork_lead; }
 };
 
 // Vibration times per pressure: listed, or picked from the reference's mu(t).

@@ -35,7 +35,7 @@ std::vector<Job> fork_point_jobs(const Study& study, const PressureStages& ps) {
         for (const auto& [t, path] : plan::reference_checkpoints(spec, study.layout, ps.reference))
             job.checkpoints.push_back({path.string(), t});
         job.t_prime = ps.t_prime[i];
-        job.fork_time = ps.t_prime[i] - spec.vibration.fork_lead;
+        job.fork_time = spec.vibration.fork_time(ps.t_prime[i]);
         job.out = study.layout.fork_file(ps.reference, i);
         jobs.push_back(job);
     }

@@ -51,7 +51,7 @@ CampaignTotals tally(const Study& study) {
         for (double t_prime : ps.t_prime) {
             if (std::isnan(t_prime)) continue;
             const double lead =
-                std::fmod(t_prime - spec.vibration.fork_lead - study.store.time_end(ps.consolidate),
+                std::fmod(spec.vibration.fork_time(t_prime) - study.store.time_end(ps.consolidate),
                           plan::checkpoint_spacing(spec));
             out.particle_steps += lead / dt * study.row(ps.reference).particles;
         }

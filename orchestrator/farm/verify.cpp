@@ -69,7 +69,7 @@ void check_fork_sources(const campaign::Spec& spec, const plan::Layout& layout, 
     for (const db::RunRow& r : store.runs())
         if (r.kind == "perturbed" && r.parent && r.vibration_index && r.t_prime &&
             r.state != "done" && !made.count({*r.parent, *r.vibration_index}))
-            to_make[{*r.parent, *r.vibration_index}] = *r.t_prime - spec.vibration.fork_lead;
+            to_make[{*r.parent, *r.vibration_index}] = spec.vibration.fork_time(*r.t_prime);
     std::set<std::string> references_done;
     for (const db::RunRow& r : store.runs())
         if (r.kind == "reference" && r.state == "done") references_done.insert(r.id);

@@ -130,7 +130,7 @@ void prune_fork_checkpoints(const Study& study, const PressureStages& ps) {
     std::set<fs::path> keep;
     for (double t : ps.t_prime) {  // the latest checkpoint at or before each fork time
         if (std::isnan(t)) continue;
-        auto it = cps.upper_bound(t - spec.vibration.fork_lead + 1e-12);
+        auto it = cps.upper_bound(spec.vibration.fork_time(t) + 1e-12);
         if (it != cps.begin()) keep.insert(std::prev(it)->second);
     }
     if (!cps.empty()) keep.insert(cps.rbegin()->second);
