@@ -146,8 +146,8 @@ CHOICE_COLUMNS = ["choice", "pressure_mpa", "velocity", "class", "map_class", "s
 def choice_cell(r):
     k = "%.0f×" % r["k_jump"] if r["k_jump"] == r["k_jump"] else "no slip"
     ring = " ringed: %s" % r["borderline_rules"].replace(",", ", ") if r["borderline"] else ""
-    seeds = " (packings: %s)" % r["packings"] if r.get("packings") else ""
-    return "%s%s (%d; %s; spread %.3f)%s" % (r["class"], seeds, r["slips"], k, r["mu_spread"],
+    seeds = "; packings: %s" % r["packings"] if r.get("packings") else ""
+    return "%s (%d; %s; spread %.3f%s)%s" % (r["class"], r["slips"], k, r["mu_spread"], seeds,
                                              ring)
 
 
