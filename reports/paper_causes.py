@@ -115,6 +115,12 @@ def _mu_cell(r, lo, hi):
 
 # --- the regimes ---------------------------------------------------------------------------------
 
+def _listed(items):
+    """'a', 'a and b', 'a, b and c'."""
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 def choices_sentence(rows, paper_class):
     """What one choice the paper leaves open, changed at the map's cells that decide, does to
     the classes there (rows of the regime map's choices.csv, reports/regime_map_docs.py)."""
@@ -127,14 +133,14 @@ def choices_sentence(rows, paper_class):
     kept = [n for n in names if not [r for r in rows if r["choice"] == n and r["moved"]]]
     text = ["With one choice the paper leaves open changed at the map's cells that decide "
             "(σn = %s MPa, V = %s; %s), %d of their %d cells %s %s." % (
-                " and ".join("%g" % p for p in pressures), " and ".join("%g" % v for v in speeds),
-                ", ".join(names), len(hits), len(rows),
+                _listed("%g" % p for p in pressures), _listed("%g" % v for v in speeds),
+                _listed(names), len(hits), len(rows),
                 "is" if len(hits) == 1 else "are", paper_class)]
     if kept:
         text.append("The stick-slip boundary there stays %s with %s." % (
-            rows[0]["map_boundary"], ", ".join(kept)))
+            rows[0]["map_boundary"], _listed(kept)))
     if moved:
-        text.append("It moves with %s." % ", ".join(moved))
+        text.append("It moves with %s." % _listed(moved))
     return " ".join(text)
 
 

@@ -325,7 +325,7 @@ class Causes(unittest.TestCase):
                                   {"mu": [], "rs": [], "energy": []}, cells, 0.004, choices)
         text = why["regime at 4 MPa"]
         self.assertIn("changed at the map's cells that decide (σn = 10 and 20 MPa, V = 0.004; "
-                      "damped, thin), 0 of their 4 cells are steady sliding.", text)
+                      "damped and thin), 0 of their 4 cells are steady sliding.", text)
         self.assertIn("stays between 10 and 20 MPa with damped.", text)
         self.assertIn("It moves with thin (stick-slip at or below 10 MPa).", text)
         self.assertNotIn("  ", text)
