@@ -6,17 +6,19 @@ with one choice the paper leaves open changed.
     python3 reports/regime_map_docs.py --out docs/regime-map \\
         --grid docs/regime-map/regime_map.csv --grid runs/regime_map_reduced_slow \\
         --repeat 2=runs/seed2_high --repeat 3=runs/seed3_high ... \\
-        --paper-size runs/regime_map_paper_fast --choice gouge3=runs/choice_gouge3 ...
+        --paper-size runs/regime_map_paper_fast --paper-repeat 2=runs/paper_seed2_40 ... \\
+        --choice gouge3=runs/choice_gouge3 --choice-repeat gouge3:2=runs/choice_gouge3_seed2 ...
 
 Writes into --out: regime_map.csv (the reduced grid's cells, seed 1, as `campaign report`
 writes them: what reports/paper_causes.py reads), repeats.csv (the repeats' cells, a `source`
 column naming the packing), three_packings.csv (each repeated cell: its class per packing and
 the class read from the three by the rule of docs/regime-map/README.md),
-regime_map_paper_size.csv, choices.csv (each choice's cells beside the map's class there, and
-where the stick-slip boundary lies at each speed with and without the choice),
-regime_map.png/.svg (the reduced grid, repeated cells in their three-packing class) and
-regime_map_paper_size.png/.svg; prints the Markdown tables of the page. The classes are the C++ measure's (`campaign query DIR regimes`); nothing is
-reclassified here.
+regime_map_paper_size.csv (seed 1) with paper_repeats.csv and paper_three_packings.csv beside
+it when paper-size cells are repeated, choices.csv (each choice's cells beside the map's class
+there, and where the stick-slip boundary lies at each speed with and without the choice) with
+choice_repeats.csv, regime_map.png/.svg and regime_map_paper_size.png/.svg (repeated cells in
+their three-packing class); prints the Markdown tables of the page. The classes are the C++
+measure's (`campaign query DIR regimes`); nothing is reclassified here.
 """
 import argparse
 import collections
@@ -25,6 +27,7 @@ import io
 import os
 import subprocess
 import sys
+import types
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from reports import regime_map  # noqa: E402
@@ -202,6 +205,8 @@ def parse_args(argv):
     ap.add_argument("--repeat", action="append", default=[], metavar="SEED=DIR",
                     help="a repeat of borderline cells with packing SEED; repeatable")
     ap.add_argument("--paper-size", action="append", default=[], help="paper-size cells")
+    ap.add_argument("--paper-repeat", action="append", default=[], metavar="SEED=DIR",
+                    help="a repeat of borderline paper-size cells with packing SEED; repeatable")
     ap.add_argument("--choice", action="append", default=[], metavar="NAME=DIR",
                     help="the map's cells with one choice changed; repeatable (one NAME in "
                     "several folders makes one set of cells)")
@@ -222,17 +227,24 @@ def named_sources(specs, what):
     return pairs
 
 
-def load(a):
-    """The grid (key -> cell), the repeats (key -> seed -> cell), the paper-size cells, the
-    choices ((name, cells) in the order given, a cell repeated with other packings in its
-    three-packing class) and the choices' repeated cells."""
-    grid = {key(c): c for src in a.grid for c in cells_of(src, a.campaign)}
+def repeated_cells(specs, what, campaign):
+    """SEED=DIR arguments as key -> seed -> cell, each cell's source naming its packing."""
     repeats = collections.defaultdict(dict)
-    for seed, folder in named_sources(a.repeat, "repeat"):
-        for c in cells_of(folder, a.campaign):
+    for seed, folder in named_sources(specs, what):
+        for c in cells_of(folder, campaign):
             c["source"] = "seed %s" % seed
             repeats[key(c)][seed] = c
-    paper = [c for src in a.paper_size for c in cells_of(src, a.campaign)]
+    return repeats
+
+
+def load(a):
+    """What the arguments name: the grid and the paper-size cells (key -> cell, seed 1), their
+    repeats (key -> seed -> cell), the choices ((name, cells) in the order given, a cell repeated
+    with other packings in its three-packing class) and the choices' repeated cells."""
+    grid = {key(c): c for src in a.grid for c in cells_of(src, a.campaign)}
+    repeats = repeated_cells(a.repeat, "repeat", a.campaign)
+    paper = {key(c): c for src in a.paper_size for c in cells_of(src, a.campaign)}
+    paper_repeats = repeated_cells(a.paper_repeat, "paper-repeat", a.campaign)
     choices = collections.OrderedDict()  # a choice may come in several folders
     for name, folder in named_sources(a.choice, "choice"):
         choices.setdefault(name, []).extend(cells_of(folder, a.campaign))
@@ -250,7 +262,9 @@ def load(a):
                for name, cells in choices.items()]
     repeated = [c for r in choice_repeats.values() for by_seed in r.values()
                 for c in by_seed.values()]
-    return grid, repeats, paper, choices, repeated
+    return types.SimpleNamespace(grid=grid, repeats=repeats, paper=paper,
+                                 paper_repeats=paper_repeats, choices=choices,
+                                 choice_repeats=repeated)
 
 
 def combine(grid, repeats):
@@ -288,40 +302,49 @@ def draw_maps(out, combined, paper):
         plt.close(fig)
 
 
+def write_repeats(out, name, repeats, table):
+    """A set of repeats (key -> seed -> cell) as NAME.csv, and their classes per packing."""
+    write_csv(os.path.join(out, name + ".csv"),
+              [for_csv(c) for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
+    seeds = sorted({s for r in repeats.values() for s in r})
+    write_csv(os.path.join(out, name.replace("repeats", "three_packings") + ".csv"), table,
+              ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +
+              ["class", "still_borderline"])
+
+
 def main(argv=None):
     a = parse_args(argv)
-    grid, repeats, paper, choices, choice_repeats = load(a)
-    combined, table = combine(grid, repeats)
-    choice_rows = compare_choices(choices, {key(c): c for c in combined})
+    src = load(a)
+    combined, table = combine(src.grid, src.repeats)
+    paper, paper_table = combine(src.paper, src.paper_repeats)
+    choice_rows = compare_choices(src.choices, {key(c): c for c in combined})
 
     os.makedirs(a.out, exist_ok=True)
-    for cells, name in ((list(grid.values()), "regime_map.csv"),
-                        (paper, "regime_map_paper_size.csv")):
+    for cells, name in ((list(src.grid.values()), "regime_map.csv"),
+                        (list(src.paper.values()), "regime_map_paper_size.csv")):
         if cells:
             with open(os.path.join(a.out, name), "w") as f:
                 f.write(regime_map.table_csv([for_csv(c) for c in cells]))
-    write_csv(os.path.join(a.out, "repeats.csv"),
-              [for_csv(c) for r in repeats.values() for c in r.values()], regime_map.CSV_COLUMNS)
+    write_repeats(a.out, "repeats", src.repeats, table)
+    if src.paper_repeats:
+        write_repeats(a.out, "paper_repeats", src.paper_repeats, paper_table)
     if choice_rows:
         write_csv(os.path.join(a.out, "choices.csv"), choice_rows, CHOICE_COLUMNS)
-    if choice_repeats:
-        write_csv(os.path.join(a.out, "choice_repeats.csv"), [for_csv(c) for c in choice_repeats],
-                  ["choice"] + regime_map.CSV_COLUMNS)
-    seeds = sorted({s for r in repeats.values() for s in r})
-    write_csv(os.path.join(a.out, "three_packings.csv"), table,
-              ["pressure_mpa", "velocity", "seed_1"] + ["seed_%s" % s for s in seeds] +
-              ["class", "still_borderline"])
+    if src.choice_repeats:
+        write_csv(os.path.join(a.out, "choice_repeats.csv"),
+                  [for_csv(c) for c in src.choice_repeats], ["choice"] + regime_map.CSV_COLUMNS)
     draw_maps(a.out, combined, paper)
 
     speeds = sorted({c["velocity"] for c in combined})
     print(markdown_grid(combined, speeds, "Reduced grid (repeated cells in their three-packing "
                                           "class):"))
     if paper:
-        print(markdown_grid(paper, sorted({c["velocity"] for c in paper}), "Paper size:"))
+        print(markdown_grid(paper, sorted({c["velocity"] for c in paper}),
+                            "Paper size (repeated cells in their three-packing class):"))
     if choice_rows:
         print("One choice changed, beside the map:\n")
         print(markdown_choices(choice_rows))
-    for r in table:
+    for r in table + paper_table:
         print(r)
 
 

@@ -198,14 +198,17 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             grid = cells_csv("grid.csv", CELLS)
             seed2 = cells_csv("seed2.csv", [(40.0, 0.004, "transitional", 0)])
             seed3 = cells_csv("seed3.csv", [(40.0, 0.004, "transitional", 0)])
-            paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 0)])
+            paper = cells_csv("paper.csv", [(40.0, 0.01, "stick-slip", 1)])
+            paper_2 = cells_csv("paper_2.csv", [(40.0, 0.01, "transitional", 0)])
+            paper_3 = cells_csv("paper_3.csv", [(40.0, 0.01, "stick-slip", 0)])
             damped = cells_csv("damped.csv", [(4.0, 0.004, "stick-slip", 0)])
             damped_40 = cells_csv("damped_40.csv", [(40.0, 0.004, "stick-slip", 0)])
             damped_4_seed2 = cells_csv("damped_4_seed2.csv", [(4.0, 0.004, "transitional", 0)])
             damped_4_seed3 = cells_csv("damped_4_seed3.csv", [(4.0, 0.004, "transitional", 0)])
             out = os.path.join(tmp, "out")
             page(["--out", out, "--grid", grid, "--repeat", "2=" + seed2, "--repeat",
-                  "3=" + seed3, "--paper-size", paper, "--choice", "damped=" + damped, "--choice",
+                  "3=" + seed3, "--paper-size", paper, "--paper-repeat", "2=" + paper_2,
+                  "--paper-repeat", "3=" + paper_3, "--choice", "damped=" + damped, "--choice",
                   "damped=" + damped_40,  # one choice in two folders
                   "--choice-repeat", "damped:2=" + damped_4_seed2,
                   "--choice-repeat", "damped:3=" + damped_4_seed3])
@@ -219,6 +222,11 @@ class ThePagesDataFromSeveralStudies(unittest.TestCase):
             self.assertEqual(sorted(r["source"] for r in rows("repeats.csv")),
                              ["seed 2", "seed 3"])
             self.assertEqual(len(rows("regime_map_paper_size.csv")), 1 + 2)
+            self.assertEqual(sorted(r["source"] for r in rows("paper_repeats.csv")),
+                             ["seed 2", "seed 3"])
+            self.assertEqual([(r["seed_1"], r["seed_2"], r["seed_3"], r["class"])
+                              for r in rows("paper_three_packings.csv")],
+                             [("stick-slip", "transitional", "stick-slip", "stick-slip")])
             with open(os.path.join(out, "three_packings.csv")) as f:
                 table = list(csv.DictReader(f))
             self.assertEqual(len(table), 1)
