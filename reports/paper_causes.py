@@ -130,15 +130,19 @@ def choices_sentence(rows, paper_class):
     hits = [r for r in rows if r["class"] == paper_class]
     moved = list(dict.fromkeys("%s (stick-slip %s)" % (r["choice"], r["boundary"])
                                for r in rows if r["moved"]))
-    kept = [n for n in names if not [r for r in rows if r["choice"] == n and r["moved"]]]
+    kept = {}  # the map's boundary over a kept choice's cells -> the choices
+    for n in names:
+        mine = [r for r in rows if r["choice"] == n]
+        if not any(r["moved"] for r in mine):
+            kept.setdefault(mine[0]["map_boundary"], []).append(n)
     text = ["With one choice the paper leaves open changed at the map's cells that decide "
             "(σn = %s MPa, V = %s; %s), %d of their %d cells %s %s." % (
                 _listed("%g" % p for p in pressures), _listed("%g" % v for v in speeds),
                 _listed(names), len(hits), len(rows),
                 "is" if len(hits) == 1 else "are", paper_class)]
     if kept:
-        text.append("The stick-slip boundary there stays %s with %s." % (
-            rows[0]["map_boundary"], _listed(kept)))
+        text.append("The stick-slip boundary there stays %s." % "; ".join(
+            "%s with %s" % (where, _listed(who)) for where, who in kept.items()))
     if moved:
         text.append("It moves with %s." % _listed(moved))
     return " ".join(text)

@@ -146,9 +146,16 @@ CHOICE_COLUMNS = ["choice", "pressure_mpa", "velocity", "class", "map_class", "s
                   "borderline_rules", "packings", "map_boundary", "boundary", "moved"]
 
 
+def jump_and_ring(c):
+    """A cell's median K jump as the tables print it, and its ring (the rules it is borderline
+    on), if any."""
+    k = "%.0f×" % c["k_jump"] if c["k_jump"] == c["k_jump"] else "no slip"
+    ring = " ringed: %s" % c["borderline_rules"].replace(",", ", ") if c["borderline"] else ""
+    return k, ring
+
+
 def choice_cell(r):
-    k = "%.0f×" % r["k_jump"] if r["k_jump"] == r["k_jump"] else "no slip"
-    ring = " ringed: %s" % r["borderline_rules"].replace(",", ", ") if r["borderline"] else ""
+    k, ring = jump_and_ring(r)
     seeds = "; packings: %s" % r["packings"] if r.get("packings") else ""
     return "%s (%d; %s; spread %.3f%s)%s" % (r["class"], r["slips"], k, r["mu_spread"], seeds,
                                              ring)
@@ -165,10 +172,11 @@ def markdown_choices(rows):
         groups.setdefault(r["velocity"], collections.OrderedDict()).setdefault(
             r["choice"], {})[r["pressure_mpa"]] = r
     for v, by_choice in groups.items():
-        first = next(iter(next(iter(by_choice.values())).values()))
         mapped = {p: r["map_class"] for c in by_choice.values() for p, r in c.items()}
+        where = describe_boundary(boundary([{"pressure_mpa": p, "class": c}
+                                            for p, c in mapped.items()]))
         lines.append("| the map | %g | %s | %s |" % (v, " | ".join(
-            mapped.get(p, "—") for p in pressures), first["map_boundary"]))
+            mapped.get(p, "—") for p in pressures), where))
         for name, by_p in by_choice.items():
             cells = [choice_cell(by_p[p]) if p in by_p else "—" for p in pressures]
             one = next(iter(by_p.values()))
@@ -189,9 +197,7 @@ def markdown_grid(cells, speeds, title):
             if c is None:
                 row.append("—")
                 continue
-            k = "%.0f×" % c["k_jump"] if c["k_jump"] == c["k_jump"] else "no slip"
-            ring = " ringed: %s" % c["borderline_rules"].replace(",", ", ") if c["borderline"] \
-                else ""
+            k, ring = jump_and_ring(c)
             row.append("%s (%d; %s)%s" % (c["class"], c["slips"], k, ring))
         lines.append("| %g | " % p + " | ".join(row) + " |")
     return "%s\n\n%s\n" % (title, "\n".join(lines))
