@@ -1,6 +1,7 @@
 #include "plan/shear_cells.hpp"
 
 #include "core/errors.hpp"
+#include "io/scene_loader.hpp"
 #include "plan/plan.hpp"
 
 #include <algorithm>
@@ -21,19 +22,11 @@ bool per_cell_shear(const campaign::Spec& spec) {
 }
 
 double stress_area(const campaign::Spec& spec) {
-    const json& scene = spec.scene;
-    const json observe = scene.value("observe", json::object());
-    if (observe.is_object() && observe.contains("area") && observe.at("area").is_number())
-        return observe.at("area").get<double>();
-    const json box = scene.value("box", json::object());
-    const json generate = scene.value("particles", json::object()).value("generate", json());
-    if (box.is_object() && box.value("lx", json()).is_number() && generate.is_object() &&
-        generate.value("lz", json()).is_number())
-        return box.at("lx").get<double>() * generate.at("lz").get<double>();
+    if (const std::optional<double> area = scene_stress_area(spec.scene)) return *area;
     throw ConfigError(spec.file +
                       ": /shear/servo_gain = \"auto\": the gain rule needs the stress area (the "
-                      "scene's /observe/area, or box.lx and particles.generate.lz): give it, or a "
-                      "number as /shear/servo_gain");
+                      "scene's /observe/area, or box.lx and two walls on Z): give it, or a number "
+                      "as /shear/servo_gain");
 }
 
 double servo_gain_rule(const campaign::Spec& spec, double pressure_mpa, double velocity) {

@@ -40,7 +40,8 @@ std::vector<double> shear_velocities(const campaign::Spec& spec);
 // Whether the references' shear differs per cell (velocities, drive_distance or "auto" gains);
 // otherwise every reference shears with the campaign's own shear object, as before these keys.
 bool per_cell_shear(const campaign::Spec& spec);
-// The stress area of the scene (L0^2): /observe/area, else box.lx times the generated lz.
+// The stress area of the scene (L0^2), as the solver measures it (scene_stress_area); a
+// ConfigError when the scene gives none.
 double stress_area(const campaign::Spec& spec);
 // beta V / (eps sigma_n A), in L0 / (t0 force).
 double servo_gain_rule(const campaign::Spec& spec, double pressure_mpa, double velocity);

@@ -153,12 +153,11 @@ void read_box(JsonReader& r, const json& doc, Box& box) {
                       non_negative("L0"));
 }
 
-// The walls; returns the distance between two Z walls (0 unless there are exactly two).
-double read_walls(JsonReader& r, const json& doc, ForceField& ff) {
-    if (!doc.contains("walls")) return 0.0;
+// The walls.
+void read_walls(JsonReader& r, const json& doc, ForceField& ff) {
+    if (!doc.contains("walls")) return;
     const json& walls = doc.at("walls");
     if (!walls.is_array()) r.error("/walls", walls, "must be an array of walls");
-    std::vector<double> zs;
     for (size_t k = 0; walls.is_array() && k < walls.size(); ++k) {
         const std::string wp = "/walls/" + std::to_string(k);
         const json& w = walls[k];
@@ -169,10 +168,8 @@ double read_walls(JsonReader& r, const json& doc, ForceField& ff) {
         ew.position = r.number(w, wp, "position", std::nullopt);
         ew.side = r.string(w, wp, "side", std::nullopt, {"+", "-"}) == "+" ? 1.0 : -1.0;
         ew.k = r.number(w, wp, "stiffness", std::nullopt, positive("M0/t0^2"));
-        if (ew.axis == 2) zs.push_back(ew.position);
         ff.walls.push_back(ew);
     }
-    return zs.size() == 2 ? std::abs(zs[1] - zs[0]) : 0.0;
 }
 
 void read_contact_damping(JsonReader& r, const json& doc, ForceField& ff) {
@@ -263,13 +260,10 @@ struct ObservedSets {
     std::string stress_set, bottom_set;
 };
 
-ObservedSets read_observe(JsonReader& r, const json& obs, double lz, Simulation& sim) {
-    double area = sim.box.lx * lz;
+ObservedSets read_observe(JsonReader& r, const json& obs, double area, Simulation& sim) {
     ObservedSets names;
     if (r.object(obs, "/observe", {"stress_set", "bottom_set", "area"})) {
-        area = r.number(obs, "/observe", "area",
-                        area > 0 ? std::optional<double>(area) : std::optional<double>(1.0),
-                        positive("L0^2"));
+        area = r.number(obs, "/observe", "area", area, positive("L0^2"));
         names.stress_set = r.string(obs, "/observe", "stress_set", "");
         names.bottom_set = r.string(obs, "/observe", "bottom_set", "");
     }
@@ -388,7 +382,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     Particles& p = sim.p;
     read_mass(r, doc, p);
     read_box(r, doc, sim.box);
-    const double lz = read_walls(r, doc, sim.ff);
+    read_walls(r, doc, sim.ff);
     read_contact_damping(r, doc, sim.ff);
     read_scene_materials(r, doc, p, sim.ff);
     // Memory order follows space (before bonds and boundary sets refer to indices).
@@ -397,7 +391,7 @@ LoadedScene load_scene(const json& doc, const std::string& origin, const std::st
     read_run(r, doc, sim, out);
     // Observables need the stress area before the servos read their stress.
     const json obs = doc.value("observe", json::object());
-    const ObservedSets observed = read_observe(r, obs, lz, sim);
+    const ObservedSets observed = read_observe(r, obs, scene_stress_area(doc).value_or(1.0), sim);
     read_boundary_sets(r, doc, sim);
     if (out.settle && observed.stress_set.empty())
         r.error("/run/settle", "needs /observe/stress_set to measure the normal stress");
@@ -436,6 +430,24 @@ std::string check_time_step(const Simulation& sim, double dt_safety, const std::
         << " = sqrt(m/k) of particle id " << est.particle << ", m = " << est.mass
         << ", k = " << est.stiffness << "); pass --force to run anyway";
     throw ConfigError(msg.str());
+}
+
+std::optional<double> scene_stress_area(const json& scene) {
+    if (!scene.is_object()) return std::nullopt;
+    const json observe = scene.value("observe", json::object());
+    if (observe.is_object() && observe.value("area", json()).is_number())
+        return observe.at("area").get<double>();
+    const json box = scene.value("box", json::object());
+    const json walls = scene.value("walls", json::array());
+    if (!box.is_object() || !box.value("lx", json()).is_number() || !walls.is_array())
+        return std::nullopt;
+    std::vector<double> zs;
+    for (const json& w : walls)
+        if (w.is_object() && w.value("axis", json()) == "z" &&
+            w.value("position", json()).is_number())
+            zs.push_back(w.at("position").get<double>());
+    const double area = zs.size() == 2 ? box.at("lx").get<double>() * std::abs(zs[1] - zs[0]) : 0.0;
+    return area > 0 ? std::optional<double>(area) : std::nullopt;
 }
 
 }  // namespace gouge

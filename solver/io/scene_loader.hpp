@@ -44,4 +44,9 @@ inline constexpr double min_dt_fraction = 1e-6;
 // (StabilityEstimate::estimate_dt) but within what the guard accepts.
 std::string check_time_step(const Simulation& sim, double dt_safety, const std::string& origin);
 
+// The area the normal stress is measured over: /observe/area when the scene gives a number there,
+// else the box's X length times the gap between its two Z walls; nullopt when neither is known.
+// The loader's default and the campaign's servo-gain rule both take it from here.
+std::optional<double> scene_stress_area(const nlohmann::json& scene);
+
 }  // namespace gouge

@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "db/migrations.hpp"
 #include "db/store.hpp"
+#include "io/scene_loader.hpp"
 #include "plan/plan.hpp"
 #include "plan/shear_cells.hpp"
 #include "support/command.hpp"
@@ -76,8 +77,10 @@ TEST(RegimeMapSpec, SpeedsDistanceAndGainsPerCellAndOneConsolidationPerPressure)
     EXPECT_TRUE(s.references_only);
     EXPECT_EQ(s.shear.velocities, (std::vector<double>{0.004, 0.01}));  // ascending
     EXPECT_TRUE(s.shear.servo_gain_per_cell);
-    const double area = 12 * 5.464101615137754;  // the smoke scene's lx x lz
+    const double area = 12 * 5.464101615137754;  // the smoke scene's lx x its Z walls' gap
     EXPECT_DOUBLE_EQ(plan::stress_area(s), area);
+    // The gain rule's area is the one the solver measures σn over.
+    EXPECT_EQ(load_scene(s.scene, "map.json", s.scene_folder).sim.observe.area, area);
     int consolidations = 0;
     std::set<std::string> ids;
     for (const db::RunRow& r : plan::plan_runs(s)) {

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <map>
 #include <numbers>
+#include <optional>
 
 using namespace gouge;
 
@@ -162,6 +163,31 @@ TEST(SceneOptions, MassConventionLocalDampingAndRestitution) {
     }
     EXPECT_THROW(apply_drive_patch(sim, nlohmann::json{{"local_damping", 2}}, "patch"),
                  ConfigError);
+}
+
+// The stress area: /observe/area when given, else box.lx times the gap of the two Z walls, else
+// none; the loaded simulation measures σn over the same area (1 when the scene gives none).
+TEST(SceneOptions, TheStressAreaIsTheObservedOneElseTheBoxLengthTimesTheWallGap) {
+    nlohmann::json scene = nlohmann::json::parse(R"({
+      "particles": {"inline": [[1, 1, 0, 1, 0.5, 0], [2, 3, 0, 1, 0.4, 0]]},
+      "box": {"lx": 8},
+      "walls": [{"axis": "z", "position": -0.5, "side": "+", "stiffness": 1e5},
+                {"axis": "y", "position": -3.0, "side": "+", "stiffness": 1e5},
+                {"axis": "z", "position": 2.0, "side": "-", "stiffness": 1e5}],
+      "materials": [{"between": ["gouge", "gouge"], "law": "hooke_cundall_strack",
+                     "kn": 1e5, "ks": 1e5, "mu_static": 0.4, "mu_dynamic": 0.4}]})");
+    EXPECT_EQ(scene_stress_area(scene), std::optional<double>(20.0));  // 8 x (2 - -0.5)
+    EXPECT_EQ(load_scene(scene, "test", ".").sim.observe.area, 20.0);
+    scene["observe"] = {{"area", 7.5}};
+    EXPECT_EQ(scene_stress_area(scene), std::optional<double>(7.5));
+    EXPECT_EQ(load_scene(scene, "test", ".").sim.observe.area, 7.5);
+    scene["observe"] = {{"area", -1.0}};
+    EXPECT_THROW(load_scene(scene, "test", "."), ConfigError);
+    scene.erase("observe");
+    scene["walls"].erase(2);  // one Z wall: no gap
+    EXPECT_EQ(scene_stress_area(scene), std::nullopt);
+    EXPECT_EQ(load_scene(scene, "test", ".").sim.observe.area, 1.0);
+    EXPECT_EQ(scene_stress_area(nlohmann::json::array()), std::nullopt);
 }
 
 }  // namespace
